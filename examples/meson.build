@@ -1,0 +1,1 @@
+# examples: written by the CLI work

@@ -1,0 +1,474 @@
+/*
+ * isocast.h - public API of libisocast, an isosurface ray tracer for 3D scalar volumes.
+ *
+ * Stability: every declaration here is stable ABI within one soname.
+ * Conventions: functions that can fail return isocast_status (0 = ISOCAST_OK, < 0 =
+ * failure; treat any negative value you do not know as failure); results are
+ * written through `out` parameters, which are set to NULL (or zero) on failure.
+ * The detail of the last failure on the calling thread is in
+ * isocast_last_error_message().
+ *
+ * Threading contract
+ *  - Volumes and indices are immutable after creation; any number of threads
+ *    may use them, and any number of renderers may share one index.
+ *  - retain/release of every handle are thread-safe.
+ *  - Renderer functions may be called from any thread; calls on one renderer
+ *    are serialised internally.  One frame per renderer is in flight at a time;
+ *    render() while one is running fails with ISOCAST_ERR_INVALID_OPERATION.
+ *  - A renderer owns a persistent pool of pthreads (created on its first frame,
+ *    resized when ISOCAST_PARAM_NUM_THREADS changes, joined on the last release).
+ *    No global thread pool, no signal handlers, no process-wide state.
+ *  - Frame callbacks run on a library thread, one at a time per renderer, and
+ *    never while the library holds an internal lock.
+ *
+ * Coordinates: sample (i,j,k) of a volume sits at world point
+ * origin + (i,j,k) * spacing.  The isosurface is the boundary of the closed
+ * solid f >= isovalue of the trilinear interpolant of the samples.
+ */
+#ifndef ISOCAST_H
+#define ISOCAST_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <isocast/isocast_version.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- Export macro: hidden by default, exported only through ISOCAST_API ---- */
+#if defined(ISOCAST_STATIC)
+#  define ISOCAST_API
+#elif defined(_WIN32) || defined(__CYGWIN__)
+#  if defined(ISOCAST_BUILDING_LIBRARY)
+#    define ISOCAST_API __declspec(dllexport)
+#  else
+#    define ISOCAST_API __declspec(dllimport)
+#  endif
+#elif defined(__GNUC__) && __GNUC__ >= 4
+#  define ISOCAST_API __attribute__((visibility("default")))
+#else
+#  define ISOCAST_API
+#endif
+
+/* ---- Status codes: the numbers are ABI and are never reused -------------- */
+typedef enum isocast_status {
+    ISOCAST_OK                    =  0,
+    ISOCAST_ERR_INVALID_ARGUMENT  = -1,  /* NULL pointer, out-of-range value    */
+    ISOCAST_ERR_OUT_OF_MEMORY     = -2,
+    ISOCAST_ERR_INVALID_OPERATION = -3,  /* wrong state, e.g. frame in flight   */
+    ISOCAST_ERR_UNSUPPORTED       = -4,  /* unknown parameter, type, encoding   */
+    ISOCAST_ERR_IO                = -5,  /* cannot open, read or write a file   */
+    ISOCAST_ERR_CANCELLED         = -6,  /* the frame was cancelled             */
+    ISOCAST_ERR_TIMEOUT           = -7,  /* isocast_renderer_wait timed out     */
+    ISOCAST_ERR_ABI_MISMATCH      = -8,  /* bad size field in a versioned struct */
+    ISOCAST_ERR_FORMAT            = -9,  /* malformed or inconsistent file      */
+    ISOCAST_ERR_INTERNAL          = -99
+} isocast_status;
+
+/* Static string such as "ISOCAST_ERR_IO"; never NULL, never freed. */
+ISOCAST_API const char *isocast_status_name(isocast_status status);
+/* Detail of the last failure on the calling thread, "" if none.  Valid until
+ * the next failing isocast_* call on the same thread.  Never freed by the caller. */
+ISOCAST_API const char *isocast_last_error_message(void);
+
+/* Runtime version; compare with ISOCAST_VERSION_NUMBER from the header. */
+ISOCAST_API uint32_t    isocast_version_number(void);
+ISOCAST_API const char *isocast_version_string(void);
+
+/* ---- Handles: opaque and reference counted --------------------------------
+ * create/build return a handle with one reference owned by the caller.
+ * retain adds one and returns its argument; release drops one (NULL: no-op).
+ * A child keeps its parent alive: index -> volume, renderer -> index, and a
+ * frame in flight -> renderer.  retain/release are thread-safe.             */
+typedef struct isocast_volume   isocast_volume;
+typedef struct isocast_index    isocast_index;
+typedef struct isocast_renderer isocast_renderer;
+
+/* ---- Plain value types: frozen forever ----------------------------------- */
+typedef struct isocast_vec3f { float x, y, z; } isocast_vec3f;
+
+typedef enum isocast_scalar_type {
+    ISOCAST_SCALAR_U8  = 1,
+    ISOCAST_SCALAR_U16 = 2,
+    ISOCAST_SCALAR_I16 = 3,
+    ISOCAST_SCALAR_F32 = 4,
+    ISOCAST_SCALAR_F64 = 5
+} isocast_scalar_type;
+
+/* Bytes per sample of a scalar type; 0 for an unknown type. */
+ISOCAST_API size_t isocast_scalar_size(isocast_scalar_type type);
+
+/* True if a library-provided struct is new enough to contain `field`.       */
+#define ISOCAST_HAS_FIELD(ptr, type, field) \
+    ((ptr)->size >= offsetof(type, field) + sizeof(((type *)0)->field))
+
+/* ==== Volume ===============================================================
+ * Immutable after creation; may be used from any number of threads.
+ * Samples are x-fastest: sample (x,y,z) is element x + dims[0]*(y + dims[1]*z).
+ * Non-finite samples (NaN, Inf) are allowed: every cell touching one is empty. */
+typedef void (*isocast_release_fn)(void *user_data, const void *data);
+
+/* Versioned descriptor.  Zero means "default" for every field.  Initialise
+ * with ISOCAST_VOLUME_DESC_INIT (sets .size).  Fields are only ever appended.  */
+typedef struct isocast_volume_desc {
+    size_t              size;        /* sizeof(isocast_volume_desc) as the caller knows it */
+    uint32_t            dims[3];     /* samples along x, y, z; each >= 1         */
+    isocast_scalar_type type;
+    isocast_vec3f       spacing;     /* world units per voxel; 0 => 1            */
+    isocast_vec3f       origin;      /* world position of sample (0,0,0)         */
+    const void         *data;        /* native-endian samples, x fastest         */
+    size_t              data_size;   /* bytes readable at data                   */
+    /* Borrow instead of copy: when release_fn is set the library keeps `data`
+     * (reads it in place, it must stay unchanged) and calls
+     * release_fn(release_user_data, data) exactly once, on any thread, after
+     * the last reference to the volume is gone.  Otherwise the data is copied
+     * during isocast_volume_create, into the library's bricked layout.       */
+    isocast_release_fn  release_fn;
+    void               *release_user_data;
+    uint64_t            reserved[4]; /* must be zero                             */
+} isocast_volume_desc;
+
+#ifdef __cplusplus
+#  define ISOCAST_VOLUME_DESC_INIT { sizeof(isocast_volume_desc) }
+#else
+#  define ISOCAST_VOLUME_DESC_INIT { .size = sizeof(isocast_volume_desc) }
+#endif
+
+/* Errors: INVALID_ARGUMENT (NULL, dims, data_size), UNSUPPORTED (type),
+ * ABI_MISMATCH (size field), OUT_OF_MEMORY.  On failure release_fn is not
+ * called: the caller still owns data.  Since 0.1.                          */
+ISOCAST_API isocast_status  isocast_volume_create(isocast_volume **out, const isocast_volume_desc *desc);
+ISOCAST_API isocast_volume *isocast_volume_retain(isocast_volume *volume);
+ISOCAST_API void            isocast_volume_release(isocast_volume *volume);
+
+typedef enum isocast_endian {
+    ISOCAST_ENDIAN_NATIVE = 0,
+    ISOCAST_ENDIAN_LITTLE = 1,
+    ISOCAST_ENDIAN_BIG    = 2
+} isocast_endian;
+
+/* A headerless file of samples, x fastest.  The file must hold at least
+ * header_offset + dims product * sample size bytes (else ISOCAST_ERR_FORMAT).  */
+typedef struct isocast_raw_desc {
+    size_t              size;        /* sizeof(isocast_raw_desc)                 */
+    const char         *path;
+    uint32_t            dims[3];
+    isocast_scalar_type type;
+    isocast_endian      endian;
+    uint64_t            header_offset; /* bytes skipped at the start of the file */
+    isocast_vec3f       spacing;     /* 0 => 1                                   */
+    isocast_vec3f       origin;
+    uint64_t            reserved[4]; /* must be zero                             */
+} isocast_raw_desc;
+
+#ifdef __cplusplus
+#  define ISOCAST_RAW_DESC_INIT { sizeof(isocast_raw_desc) }
+#else
+#  define ISOCAST_RAW_DESC_INIT { .size = sizeof(isocast_raw_desc) }
+#endif
+
+/* Errors: IO (cannot open/read), FORMAT (file too short), INVALID_ARGUMENT,
+ * UNSUPPORTED, OUT_OF_MEMORY.  Since 0.1.                                    */
+ISOCAST_API isocast_status isocast_volume_load_raw(isocast_volume **out, const isocast_raw_desc *desc);
+
+/* NRRD: attached (.nrrd) or detached header (.nhdr + data file), 3
+ * dimensions, types uchar/ushort/short/float/double (and their aliases),
+ * encodings raw and gzip, either endianness, spacings or space directions.
+ * Errors: IO, FORMAT (bad header, size mismatch, truncated data),
+ * UNSUPPORTED (encoding, type, dimension), OUT_OF_MEMORY.  Since 0.1.       */
+ISOCAST_API isocast_status isocast_volume_load_nrrd(isocast_volume **out, const char *path);
+
+/* Built-in procedural volumes, deterministic for a given desc. */
+typedef enum isocast_generator {
+    ISOCAST_GEN_MARSCHNER_LOBB  = 1, /* fM = 6, alpha = 0.25 on [-1,1]^3; iso 0.5   */
+    ISOCAST_GEN_SPHERE          = 2, /* R - |p - c| in voxels; iso 0                */
+    ISOCAST_GEN_TORUS           = 3, /* r - distance to the core circle; iso 0      */
+    ISOCAST_GEN_NESTED_SPHERES  = 4, /* 1 - |p - c| / R: each isovalue a sphere     */
+    ISOCAST_GEN_TURBULENCE      = 5  /* mixing layer: noise-displaced plane, 8-bit  */
+} isocast_generator;
+
+typedef struct isocast_generator_desc {
+    size_t              size;        /* sizeof(isocast_generator_desc)           */
+    isocast_generator   generator;
+    uint32_t            dims[3];     /* samples per axis; 0 => 64               */
+    isocast_scalar_type type;        /* 0 => the generator's natural type:
+                                        F32, or U8 for TURBULENCE.  Integer
+                                        types scale the natural range.          */
+    uint64_t            seed;        /* used by TURBULENCE                       */
+    double              params[4];   /* generator-specific, 0 => default (see
+                                        the README's generator table)           */
+    uint32_t            num_threads; /* 0 => all CPUs                           */
+    uint32_t            reserved32;
+    uint64_t            reserved[3]; /* must be zero                             */
+} isocast_generator_desc;
+
+#ifdef __cplusplus
+#  define ISOCAST_GENERATOR_DESC_INIT { sizeof(isocast_generator_desc) }
+#else
+#  define ISOCAST_GENERATOR_DESC_INIT { .size = sizeof(isocast_generator_desc) }
+#endif
+
+/* Errors: INVALID_ARGUMENT, UNSUPPORTED, OUT_OF_MEMORY.  Since 0.1. */
+ISOCAST_API isocast_status isocast_volume_generate(isocast_volume **out, const isocast_generator_desc *desc);
+
+typedef struct isocast_volume_info {
+    size_t              size;        /* set by the caller: sizeof(isocast_volume_info) */
+    uint32_t            dims[3];
+    isocast_scalar_type type;
+    isocast_vec3f       spacing;
+    isocast_vec3f       origin;
+    double              value_min;   /* over finite samples; NaN if none          */
+    double              value_max;
+    double              suggested_isovalue; /* generators; NaN otherwise          */
+    uint64_t            sample_bytes;       /* memory held for the samples        */
+    uint32_t            borrowed;           /* 1 if read in place from the caller */
+    uint32_t            nonfinite_count;    /* NaN/Inf samples (saturating)       */
+} isocast_volume_info;
+
+#ifdef __cplusplus
+#  define ISOCAST_VOLUME_INFO_INIT { sizeof(isocast_volume_info) }
+#else
+#  define ISOCAST_VOLUME_INFO_INIT { .size = sizeof(isocast_volume_info) }
+#endif
+
+/* Fills the first out->size bytes of *out.  Errors: INVALID_ARGUMENT, ABI_MISMATCH. */
+ISOCAST_API isocast_status isocast_volume_get_info(const isocast_volume *volume, isocast_volume_info *out);
+/* One sample as a double.  Errors: INVALID_ARGUMENT (NULL, out of range). */
+ISOCAST_API isocast_status isocast_volume_get_value(const isocast_volume *volume, uint32_t x,
+                                                    uint32_t y, uint32_t z, double *out);
+
+/* ==== Index =================================================================
+ * The acceleration structure of the paper: the cells cut into blocks of
+ * block_size^3, a min/max octree per block down to 2x2x2 cells, and a BONO
+ * tree over the blocks.  Immutable once built; serves every isovalue.       */
+typedef struct isocast_index_desc {
+    size_t   size;          /* sizeof(isocast_index_desc)                        */
+    uint32_t block_size;    /* cells per block edge: 4 or 8; 0 => 4              */
+    uint32_t num_threads;   /* 0 => all CPUs                                     */
+    uint64_t reserved[4];   /* must be zero                                      */
+} isocast_index_desc;
+
+#ifdef __cplusplus
+#  define ISOCAST_INDEX_DESC_INIT { sizeof(isocast_index_desc) }
+#else
+#  define ISOCAST_INDEX_DESC_INIT { .size = sizeof(isocast_index_desc) }
+#endif
+
+/* desc may be NULL (defaults).  Errors: INVALID_ARGUMENT, ABI_MISMATCH,
+ * OUT_OF_MEMORY.  The index retains the volume.  Since 0.1.                 */
+ISOCAST_API isocast_status isocast_index_build(isocast_index **out, isocast_volume *volume,
+                                               const isocast_index_desc *desc);
+ISOCAST_API isocast_index *isocast_index_retain(isocast_index *index);
+ISOCAST_API void           isocast_index_release(isocast_index *index);
+
+typedef struct isocast_index_info {
+    size_t   size;            /* set by the caller                                */
+    uint32_t block_size;
+    uint32_t blocks[3];       /* blocks per axis                                  */
+    uint64_t num_blocks;
+    uint64_t num_bono_nodes;  /* interior BONO nodes (the blocks are its leaves)  */
+    uint32_t bono_depth;
+    uint32_t reserved32;
+    uint64_t index_bytes;     /* the index's own memory, samples excluded         */
+    uint64_t sample_bytes;    /* the volume's sample memory                       */
+    double   build_ms;        /* wall time of isocast_index_build                 */
+} isocast_index_info;
+
+#ifdef __cplusplus
+#  define ISOCAST_INDEX_INFO_INIT { sizeof(isocast_index_info) }
+#else
+#  define ISOCAST_INDEX_INFO_INIT { .size = sizeof(isocast_index_info) }
+#endif
+
+ISOCAST_API isocast_status isocast_index_get_info(const isocast_index *index, isocast_index_info *out);
+
+/* ==== Renderer ==============================================================
+ * Thread safety: all renderer functions may be called from any thread; they
+ * are serialised internally.  At most one frame per renderer is in flight.  */
+ISOCAST_API isocast_status    isocast_renderer_create(isocast_renderer **out, isocast_index *index);
+ISOCAST_API isocast_renderer *isocast_renderer_retain(isocast_renderer *r);
+ISOCAST_API void              isocast_renderer_release(isocast_renderer *r);
+
+/* Parameters: enum-keyed and typed; new ones are only ever appended.        */
+typedef enum isocast_param {
+    ISOCAST_PARAM_ISOVALUE          = 1,  /* float or double; default: the volume's
+                                             suggested isovalue, else the middle of
+                                             its range                             */
+    ISOCAST_PARAM_IMAGE_WIDTH       = 2,  /* int, pixels, 1..16384, default 512     */
+    ISOCAST_PARAM_IMAGE_HEIGHT      = 3,  /* int, pixels, 1..16384, default 512     */
+    ISOCAST_PARAM_NUM_THREADS       = 4,  /* int, 0 = online CPUs (default), <= 256 */
+    ISOCAST_PARAM_RENDER_MODE       = 5,  /* int, isocast_render_mode              */
+    ISOCAST_PARAM_CHANNELS          = 6,  /* int, bitmask of isocast_channel_bit;
+                                             default COLOR | DEPTH                 */
+    ISOCAST_PARAM_TILE_SIZE         = 7,  /* int, 8 or 16 (default 16)             */
+
+    ISOCAST_PARAM_CAMERA_EYE        = 16, /* vec3, world                           */
+    ISOCAST_PARAM_CAMERA_TARGET     = 17, /* vec3, world                           */
+    ISOCAST_PARAM_CAMERA_UP         = 18, /* vec3, world                           */
+    ISOCAST_PARAM_CAMERA_FOVY       = 19, /* float, degrees, (0, 180), default 30  */
+    ISOCAST_PARAM_CAMERA_PROJECTION = 20, /* int, isocast_projection               */
+    ISOCAST_PARAM_CAMERA_ORTHO_HEIGHT = 21, /* float, world units the image height
+                                               spans in orthographic mode (> 0)    */
+
+    ISOCAST_PARAM_NORMAL_METHOD     = 40, /* int, isocast_normal_method            */
+    ISOCAST_PARAM_SURFACE_COLOR     = 41, /* vec3, linear 0..1, default (0.9,0.85,0.75) */
+    ISOCAST_PARAM_BACKGROUND_COLOR  = 42, /* vec3, 0..1, default (0,0,0), alpha 0   */
+    ISOCAST_PARAM_AMBIENT           = 43  /* float, 0..1, default 0.1              */
+} isocast_param;
+
+typedef enum isocast_render_mode {
+    ISOCAST_MODE_STANDARD = 1   /* one ray per pixel through the BONO and block octrees */
+} isocast_render_mode;
+
+typedef enum isocast_projection {
+    ISOCAST_PROJECTION_PERSPECTIVE  = 1,
+    ISOCAST_PROJECTION_ORTHOGRAPHIC = 2
+} isocast_projection;
+
+typedef enum isocast_normal_method {
+    ISOCAST_NORMAL_CENTRAL  = 1, /* central differences of the interpolant, h = 1/2 */
+    ISOCAST_NORMAL_FORWARD  = 2, /* forward differences of the interpolant, h = 1 (the paper) */
+    ISOCAST_NORMAL_ANALYTIC = 3  /* gradient of the trilinear interpolant in the hit cell */
+} isocast_normal_method;
+
+/* Unknown parameter or wrong type: ISOCAST_ERR_UNSUPPORTED.  Out of range:
+ * ISOCAST_ERR_INVALID_ARGUMENT.  Values are staged; isocast_renderer_render()
+ * takes a snapshot, so changing them during a frame affects only the next.
+ * Changing any parameter never rebuilds the index.                          */
+ISOCAST_API isocast_status isocast_renderer_set_int(isocast_renderer *r, isocast_param p, int32_t value);
+ISOCAST_API isocast_status isocast_renderer_set_float(isocast_renderer *r, isocast_param p, float value);
+ISOCAST_API isocast_status isocast_renderer_set_double(isocast_renderer *r, isocast_param p, double value);
+ISOCAST_API isocast_status isocast_renderer_set_vec3(isocast_renderer *r, isocast_param p, isocast_vec3f value);
+ISOCAST_API isocast_status isocast_renderer_get_int(isocast_renderer *r, isocast_param p, int32_t *out);
+ISOCAST_API isocast_status isocast_renderer_get_float(isocast_renderer *r, isocast_param p, float *out);
+ISOCAST_API isocast_status isocast_renderer_get_double(isocast_renderer *r, isocast_param p, double *out);
+ISOCAST_API isocast_status isocast_renderer_get_vec3(isocast_renderer *r, isocast_param p, isocast_vec3f *out);
+
+/* The paper's test views: the eye on a sphere around the volume centre at
+ * zenith phi and azimuth theta (degrees; z is the zenith axis), looking at the
+ * centre, perspective with a 30 degree field of view.  zoom 1 frames the whole
+ * volume (Far); zoom 4 is the paper's Close view (16:1 in area).  Sets
+ * CAMERA_EYE, TARGET, UP, FOVY and PROJECTION.  Errors: INVALID_ARGUMENT.   */
+ISOCAST_API isocast_status isocast_renderer_set_orbit(isocast_renderer *r, float phi_deg,
+                                                      float theta_deg, float zoom);
+
+/* ---- Frames ----------------------------------------------------------------- */
+typedef enum isocast_frame_event {
+    ISOCAST_FRAME_PROGRESS = 1,        /* more tiles finished                   */
+    ISOCAST_FRAME_DONE     = 2         /* last call for this frame; see .status */
+} isocast_frame_event;
+
+/* Per-frame statistics (the paper's tables).  Times in milliseconds.        */
+typedef struct isocast_frame_stats {
+    size_t   size;               /* set by the caller of get_stats            */
+    uint64_t frame_id;
+    uint32_t width, height;
+    uint32_t num_threads;
+    uint32_t render_mode;
+    uint64_t rays_cast;          /* rays that entered traversal              */
+    uint64_t traversal_steps;    /* BONO and octree nodes, and cells, entered */
+    uint64_t cells_tested;       /* cells whose corners were fetched         */
+    uint64_t hits;
+    uint64_t misses;             /* rays cast that found no surface          */
+    uint64_t bono_nodes_visited; /* Phase I (hybrid mode)                    */
+    uint64_t blocks_projected;   /* Phase I                                  */
+    uint64_t lists_empty, lists_partial, lists_full;
+    uint64_t miss_after_partial; /* rays that found nothing in a short list  */
+    uint64_t miss_after_full;    /* ... after a full list and the resume     */
+    uint64_t resumed;            /* rays that resumed the BONO traversal     */
+    double   time_phase1_ms;     /* hybrid Phase I (0 in standard mode)      */
+    double   time_schedule_ms;   /* tile weights and grouping                */
+    double   time_phase2_ms;     /* ray casting and shading                  */
+    double   time_total_ms;      /* render() to the DONE event               */
+} isocast_frame_stats;
+
+typedef struct isocast_thread_stats {
+    size_t   size;               /* set by the caller                        */
+    uint64_t rays_cast;
+    uint64_t traversal_steps;
+    uint64_t cells_tested;
+    uint64_t hits;
+    uint64_t blocks_projected;
+    uint64_t tasks;              /* tiles or tile groups taken               */
+    double   time_phase1_ms;
+    double   time_phase2_ms;
+} isocast_thread_stats;
+
+#ifdef __cplusplus
+#  define ISOCAST_FRAME_STATS_INIT  { sizeof(isocast_frame_stats) }
+#  define ISOCAST_THREAD_STATS_INIT { sizeof(isocast_thread_stats) }
+#else
+#  define ISOCAST_FRAME_STATS_INIT  { .size = sizeof(isocast_frame_stats) }
+#  define ISOCAST_THREAD_STATS_INIT { .size = sizeof(isocast_thread_stats) }
+#endif
+
+typedef struct isocast_frame_info {
+    size_t              size;       /* sizeof as known by the library; grows     */
+    uint64_t            frame_id;
+    isocast_frame_event event;
+    isocast_status      status;     /* meaningful for ISOCAST_FRAME_DONE         */
+    float               progress;   /* 0..1                                      */
+    uint32_t            tiles_done, tiles_total;
+    uint32_t            width, height;
+    /* DONE only (NULL otherwise, or when the channel was not asked for):
+     * the framebuffer, valid during the call only.                            */
+    const uint8_t             *rgba8;   /* width*height*4, row 0 at the top     */
+    const float               *depth;   /* width*height, +inf where no hit       */
+    const isocast_frame_stats *stats;
+} isocast_frame_info;
+
+/* Return 0 to continue, non-zero to cancel the frame (best effort). */
+typedef int (*isocast_frame_fn)(const isocast_frame_info *info, void *user_data);
+
+/* Starts a frame and returns at once.  On ISOCAST_OK, fn (may be NULL)
+ * receives zero or more PROGRESS events and then exactly one DONE event,
+ * possibly before this call returns; on an error return fn is never called.
+ * Inside fn you may call isocast_renderer_cancel, the getters and the read
+ * functions; isocast_renderer_wait from fn fails with INVALID_OPERATION.
+ * Errors: INVALID_ARGUMENT, INVALID_OPERATION (a frame is in flight),
+ * OUT_OF_MEMORY.                                                             */
+ISOCAST_API isocast_status isocast_renderer_render(isocast_renderer *r, isocast_frame_fn fn,
+                                                   void *user_data, uint64_t *frame_id_out);
+/* Blocks until frame_id is done (timeout_ms < 0: forever) and returns its
+ * status: OK, CANCELLED, or the failure; TIMEOUT if it is still running.    */
+ISOCAST_API isocast_status isocast_renderer_wait(isocast_renderer *r, uint64_t frame_id,
+                                                 int32_t timeout_ms);
+/* Requests cancellation of frame_id if it is in flight; OK otherwise too.   */
+ISOCAST_API isocast_status isocast_renderer_cancel(isocast_renderer *r, uint64_t frame_id);
+/* render + wait: the blocking helper. */
+ISOCAST_API isocast_status isocast_renderer_render_sync(isocast_renderer *r, isocast_frame_fn fn,
+                                                        void *user_data);
+
+/* ---- Output: copied into caller memory with an explicit size ---------------- */
+typedef enum isocast_channel {
+    ISOCAST_CHANNEL_COLOR  = 1,  /* RGBA8, 4 bytes per pixel                    */
+    ISOCAST_CHANNEL_DEPTH  = 2,  /* float: ray distance in world units, +inf: none */
+    ISOCAST_CHANNEL_NORMAL = 3,  /* 3 floats: unit world normal facing the eye, 0: none */
+    ISOCAST_CHANNEL_CELL   = 4   /* uint32: linear index x+cx*(y+cy*z) of the hit
+                                    cell (cx = dims[0]-1, ...), UINT32_MAX: none */
+} isocast_channel;
+
+#define ISOCAST_CHANNEL_BIT(c) (1 << (c))
+
+/* Bytes per pixel of a channel; 0 for an unknown channel. */
+ISOCAST_API size_t isocast_channel_pixel_size(isocast_channel channel);
+/* Copies the last finished frame's channel, row 0 at the top, tightly packed.
+ * Errors: INVALID_ARGUMENT (NULL, dst_size < width*height*pixel size),
+ * INVALID_OPERATION (no finished frame, frame in flight, channel not
+ * rendered), UNSUPPORTED (unknown channel).                                   */
+ISOCAST_API isocast_status isocast_renderer_read_channel(isocast_renderer *r, isocast_channel channel,
+                                                         void *dst, size_t dst_size);
+/* Colour as an 8-bit RGBA PNG. */
+ISOCAST_API isocast_status isocast_renderer_write_png(isocast_renderer *r, const char *path);
+/* Depth as a 16-bit grey PNG: near..far hits mapped to 65535..1, no hit 0. */
+ISOCAST_API isocast_status isocast_renderer_write_depth_png(isocast_renderer *r, const char *path);
+/* Statistics of the last finished frame; out->size set by the caller.       */
+ISOCAST_API isocast_status isocast_renderer_get_stats(isocast_renderer *r, isocast_frame_stats *out);
+ISOCAST_API isocast_status isocast_renderer_get_thread_stats(isocast_renderer *r, uint32_t thread,
+                                                             isocast_thread_stats *out);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* ISOCAST_H */

@@ -1,0 +1,73 @@
+project('isocast', 'c',
+  version: '0.1.0',
+  license: 'MIT',
+  meson_version: '>= 1.0.0',
+  default_options: ['c_std=c99', 'warning_level=3', 'buildtype=release', 'b_ndebug=if-release'])
+
+# ABI version: bumped only on an incompatible change, never derived from 'version'.
+isocast_soversion = '0'
+
+cc = meson.get_compiler('c')
+add_project_arguments(cc.get_supported_arguments(
+  '-Wshadow', '-Wstrict-prototypes', '-Wmissing-prototypes', '-Wno-unused-function',
+  '-D_POSIX_C_SOURCE=200809L'), language: 'c')
+
+threads_dep = dependency('threads')
+png_dep     = dependency('libpng')
+zlib_dep    = dependency('zlib')
+m_dep       = cc.find_library('m', required: false)
+
+subdir('include/isocast')                       # defines isocast_version_h
+isocast_inc = include_directories('include')
+isocast_src_inc = include_directories('src')
+
+isocast_sources = files(
+  'src/status.c', 'src/volume.c', 'src/io_raw.c', 'src/io_nrrd.c', 'src/synth.c',
+  'src/blocks.c', 'src/bono.c', 'src/index.c',
+  'src/camera.c', 'src/intersect.c', 'src/traverse.c', 'src/shade.c',
+  'src/pool.c', 'src/framebuffer.c', 'src/png.c', 'src/renderer.c')
+isocast_map = meson.current_source_dir() / 'src' / 'isocast.map'
+isocast_deps = [threads_dep, png_dep, zlib_dep, m_dep]
+
+libisocast = library('isocast', isocast_sources, isocast_version_h,
+  version: meson.project_version(),
+  soversion: isocast_soversion,
+  gnu_symbol_visibility: 'hidden',
+  c_args: ['-DISOCAST_BUILDING_LIBRARY'],
+  include_directories: isocast_inc,
+  link_args: cc.get_supported_link_arguments('-Wl,--version-script=' + isocast_map),
+  link_depends: 'src/isocast.map',
+  dependencies: isocast_deps,
+  install: true)
+
+isocast_dep = declare_dependency(link_with: libisocast, include_directories: isocast_inc,
+                                 sources: isocast_version_h)
+meson.override_dependency('isocast', isocast_dep)
+
+# White-box tests link a static copy of the sources, never a widened export list.
+isocast_internal = static_library('isocast_internal', isocast_sources, isocast_version_h,
+  c_args: ['-DISOCAST_STATIC'],
+  include_directories: [isocast_inc, isocast_src_inc],
+  dependencies: isocast_deps,
+  install: false,
+  build_by_default: false)
+isocast_internal_dep = declare_dependency(link_with: isocast_internal,
+  include_directories: [isocast_inc, isocast_src_inc], sources: isocast_version_h,
+  compile_args: ['-DISOCAST_STATIC'], dependencies: isocast_deps)
+
+install_headers('include/isocast/isocast.h', subdir: 'isocast')
+
+import('pkgconfig').generate(libisocast,
+  name: 'isocast',
+  description: 'Isosurface ray tracer for 3D scalar volumes')
+
+if get_option('examples')
+  subdir('examples')
+endif
+if get_option('bench')
+  subdir('bench')
+endif
+cmocka_dep = dependency('cmocka', required: get_option('tests'))
+if cmocka_dep.found()
+  subdir('tests')
+endif

@@ -1,0 +1,2 @@
+/* blocks.c - placeholder until written. */
+#include "isocast_internal.h"

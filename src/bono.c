@@ -1,0 +1,2 @@
+/* bono.c - placeholder until written. */
+#include "isocast_internal.h"

@@ -1,0 +1,2 @@
+/* camera.c - placeholder until written. */
+#include "isocast_internal.h"

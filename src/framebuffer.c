@@ -1,0 +1,2 @@
+/* framebuffer.c - placeholder until written. */
+#include "isocast_internal.h"

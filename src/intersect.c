@@ -1,0 +1,2 @@
+/* intersect.c - placeholder until written. */
+#include "isocast_internal.h"

@@ -1,0 +1,2 @@
+/* io_nrrd.c - placeholder until written. */
+#include "isocast_internal.h"

@@ -1,0 +1,2 @@
+/* io_raw.c - placeholder until written. */
+#include "isocast_internal.h"

@@ -1,0 +1,345 @@
+/*
+ * isocast_internal.h - private declarations shared by the library's files.
+ * Never installed.  Cross-file helpers are named isocast__*.
+ */
+#ifndef ISOCAST_INTERNAL_H
+#define ISOCAST_INTERNAL_H
+
+#include <isocast/isocast.h>
+#include <math.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#if defined(__STDC_VERSION__) && __STDC_VERSION__ >= 201112L
+#  define ISOCAST_THREAD_LOCAL _Thread_local
+#else
+#  define ISOCAST_THREAD_LOCAL __thread           /* GCC and Clang in C99 mode */
+#endif
+
+#define ISOCAST_UNUSED(x) ((void)(x))
+
+/* ---- status.c ------------------------------------------------------------- */
+isocast_status isocast__fail(isocast_status st, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
+/* Reads a versioned struct of the caller into dst (zero-filled first): accepts
+ * older (smaller, >= min_size) and newer (larger, extra bytes all zero) callers. */
+isocast_status isocast__read_versioned(void *dst, size_t dst_size, const void *src,
+                                       size_t min_size, const char *what);
+/* Writes the library's struct into a caller's struct of size *(size_t *)dst. */
+isocast_status isocast__write_versioned(void *dst, const void *src, size_t src_size,
+                                        size_t min_size, const char *what);
+double isocast__now_ms(void);
+uint32_t isocast__online_cpus(void);
+
+/* ---- reference counts ----------------------------------------------------- */
+typedef struct { int32_t n; } isocast__refcount;
+static inline void isocast__ref_init(isocast__refcount *r) { __atomic_store_n(&r->n, 1, __ATOMIC_RELAXED); }
+static inline void isocast__ref_inc(isocast__refcount *r) { __atomic_add_fetch(&r->n, 1, __ATOMIC_RELAXED); }
+/* Returns 1 when the count reached zero. */
+static inline int isocast__ref_dec(isocast__refcount *r)
+{
+    return __atomic_sub_fetch(&r->n, 1, __ATOMIC_ACQ_REL) == 0;
+}
+
+/* ---- sample storage (volume.c) --------------------------------------------
+ * Two layouts: LINEAR (x fastest, a borrowed caller array read in place) and
+ * BRICKED (library-owned: bricks of 4x4x4 samples stored contiguously, bricks
+ * x fastest).  A cell's 8 corners are base + {0, dx, dy, dx+dy, dz, ...};
+ * only the three offsets depend on the layout and on where the cell sits.   */
+#define ISOCAST__BRICK 4
+#define ISOCAST__BRICK_SAMPLES 64
+
+enum { ISOCAST__LAYOUT_LINEAR = 0, ISOCAST__LAYOUT_BRICKED = 1 };
+
+typedef struct isocast__samples {
+    const unsigned char *base;
+    int      type;        /* isocast_scalar_type */
+    int      layout;
+    uint32_t n[3];        /* samples per axis */
+    size_t   sy, sz;      /* element strides: linear rows/slices, or brick rows/slabs */
+} isocast__samples;
+
+static inline size_t isocast__sample_offset(const isocast__samples *s, uint32_t x, uint32_t y, uint32_t z)
+{
+    if (s->layout == ISOCAST__LAYOUT_LINEAR)
+        return (size_t)x + s->sy * y + s->sz * z;
+    return (size_t)(x >> 2) * ISOCAST__BRICK_SAMPLES + s->sy * (y >> 2) + s->sz * (z >> 2)
+         + (x & 3u) + (y & 3u) * 4u + (z & 3u) * 16u;
+}
+
+/* Element offsets of the cell (x,y,z): its (0,0,0) corner and the steps to +x, +y, +z. */
+static inline size_t isocast__cell_offsets(const isocast__samples *s, uint32_t x, uint32_t y, uint32_t z,
+                                           size_t *dx, size_t *dy, size_t *dz)
+{
+    if (s->layout == ISOCAST__LAYOUT_LINEAR) {
+        *dx = 1; *dy = s->sy; *dz = s->sz;
+    } else {
+        *dx = (x & 3u) != 3u ? 1u : ISOCAST__BRICK_SAMPLES - 3u;
+        *dy = (y & 3u) != 3u ? 4u : s->sy - 12u;
+        *dz = (z & 3u) != 3u ? 16u : s->sz - 48u;
+    }
+    return isocast__sample_offset(s, x, y, z);
+}
+
+static inline double isocast__load(const isocast__samples *s, size_t i)
+{
+    switch (s->type) {
+    case ISOCAST_SCALAR_U8:  return (double)((const uint8_t *)s->base)[i];
+    case ISOCAST_SCALAR_U16: return (double)((const uint16_t *)s->base)[i];
+    case ISOCAST_SCALAR_I16: return (double)((const int16_t *)s->base)[i];
+    case ISOCAST_SCALAR_F32: return (double)((const float *)s->base)[i];
+    default:                 return ((const double *)s->base)[i];
+    }
+}
+
+/* The 8 corners of cell (x,y,z) as doubles, corner (i,j,k) at c[i + 2j + 4k]. */
+static inline void isocast__load_cell(const isocast__samples *s, uint32_t x, uint32_t y, uint32_t z,
+                                      double c[8])
+{
+    size_t dx, dy, dz, b = isocast__cell_offsets(s, x, y, z, &dx, &dy, &dz);
+    size_t o[8];
+    int i;
+    o[0] = b; o[1] = b + dx; o[2] = b + dy; o[3] = b + dx + dy;
+    o[4] = b + dz; o[5] = o[1] + dz; o[6] = o[2] + dz; o[7] = o[3] + dz;
+    switch (s->type) {
+#define ISOCAST__LOAD8(T) { const T *p = (const T *)s->base; for (i = 0; i < 8; i++) c[i] = (double)p[o[i]]; } break;
+    case ISOCAST_SCALAR_U8:  ISOCAST__LOAD8(uint8_t)
+    case ISOCAST_SCALAR_U16: ISOCAST__LOAD8(uint16_t)
+    case ISOCAST_SCALAR_I16: ISOCAST__LOAD8(int16_t)
+    case ISOCAST_SCALAR_F32: ISOCAST__LOAD8(float)
+    default:                 ISOCAST__LOAD8(double)
+#undef ISOCAST__LOAD8
+    }
+}
+
+static inline int isocast__type_is_float(int type)
+{
+    return type == ISOCAST_SCALAR_F32 || type == ISOCAST_SCALAR_F64;
+}
+
+/* ---- volume.c --------------------------------------------------------------- */
+struct isocast_volume {
+    isocast__refcount   rc;
+    uint32_t            dims[3];
+    isocast_scalar_type type;
+    double              spacing[3], origin[3];
+    isocast__samples    samples;
+    void               *owned;          /* library-owned bricked storage */
+    size_t              owned_bytes;
+    const void         *borrowed;
+    isocast_release_fn  release_fn;
+    void               *release_user_data;
+    double              vmin, vmax;     /* finite range; NaN if none */
+    double              suggested_iso;  /* NaN if none */
+    uint64_t            nonfinite;
+};
+
+/* Allocates a library-owned volume with bricked storage (contents zero).
+ * spacing/origin may be NULL (1 and 0).  For loaders and generators.       */
+isocast_status isocast__volume_alloc(isocast_volume **out, const uint32_t dims[3],
+                                     isocast_scalar_type type, const double spacing[3],
+                                     const double origin[3]);
+/* Writable pointer to the storage (library-owned volumes only). */
+static inline void *isocast__volume_storage(isocast_volume *v) { return v->owned; }
+/* Stores one row of dims[0] native samples at (y, z). */
+void isocast__volume_write_row(isocast_volume *v, uint32_t y, uint32_t z, const void *row);
+/* Computes the finite range and the non-finite count once the samples are in. */
+void isocast__volume_finish(isocast_volume *v);
+/* Validates dims and returns the sample count, or 0 with the error set in *st. */
+uint64_t isocast__checked_count(const uint32_t dims[3], isocast_scalar_type type, isocast_status *st);
+
+/* ---- blocks.c / bono.c / index.c ----------------------------------------------
+ * Ranges are stored as 16-bit codes of an affine map value = vmin + code * scale
+ * that is exact for integer data spanning <= 65536 values (scale 1) and
+ * conservative (floor/ceil) otherwise.  A block's octree nodes store 4-bit
+ * codes relative to the block's code range, packed low nibble = min, high
+ * nibble = max, also rounded outward.  An empty range (no finite cell) is
+ * lo > hi: lo = 0xffff, hi = 0 for codes, 0x0f for nibbles.                  */
+#define ISOCAST__EMPTY_NIBBLES 0x0fu
+
+typedef struct isocast__range { uint16_t lo, hi; } isocast__range;
+
+typedef struct isocast__bono_node {
+    uint32_t first;       /* index of the first child node; ISOCAST__BLOCK_CHILDREN if the
+                             children are blocks (ids computed from org + octant) */
+    isocast__range range;
+    uint16_t org[3];      /* origin in blocks */
+    uint8_t  l2[3];       /* extent = 1 << l2[a] blocks per axis, before clipping */
+    uint8_t  mask;        /* existing children by octant (bit i + 2j + 4k)        */
+} isocast__bono_node;
+
+#define ISOCAST__BLOCK_CHILDREN 0xffffffffu
+
+struct isocast_index {
+    isocast__refcount   rc;
+    isocast_volume     *volume;
+    const isocast__samples *samples;
+    uint32_t            cells[3];       /* dims - 1 per axis (0 if dims == 1) */
+    uint32_t            block;          /* B: cells per block edge (4 or 8)   */
+    uint32_t            block_log2;
+    uint32_t            nb[3];          /* blocks per axis */
+    uint64_t            num_blocks;
+    uint32_t            nodes_per_block;/* octree nodes below the block root: 8 or 72 */
+    double              code_min, code_scale; /* value = code_min + code * code_scale */
+    isocast__range     *block_range;    /* per block (linear id) */
+    uint8_t            *block_nibbles;  /* per block: nodes_per_block nibble pairs */
+    isocast__bono_node *nodes;          /* nodes[0] is the root */
+    uint32_t            num_nodes;
+    uint32_t            depth;
+    uint64_t            index_bytes;
+    double              build_ms;
+};
+
+/* Block octree node layout in block_nibbles: for B = 4, the 8 leaves (2^3
+ * cells) by octant; for B = 8, the 8 children (4^3 cells) by octant, then for
+ * child c its 8 leaves at 8 + 8c + octant.                                  */
+
+/* Builds block ranges and nibbles (blocks.c). */
+isocast_status isocast__blocks_build(isocast_index *x, uint32_t num_threads);
+/* Builds the BONO tree over the blocks (bono.c). */
+isocast_status isocast__bono_build(isocast_index *x);
+
+static inline uint64_t isocast__block_id(const isocast_index *x, uint32_t bx, uint32_t by, uint32_t bz)
+{
+    return (uint64_t)bx + (uint64_t)x->nb[0] * ((uint64_t)by + (uint64_t)x->nb[1] * bz);
+}
+
+/* Integer code interval [lo, hi] that contains the isovalue (conservative). */
+typedef struct isocast__iso_codes { int32_t lo, hi; } isocast__iso_codes;
+isocast__iso_codes isocast__iso_to_codes(const isocast_index *x, double iso);
+static inline int isocast__range_hits(isocast__range r, isocast__iso_codes c)
+{
+    return (int32_t)r.lo <= c.hi && (int32_t)r.hi >= c.lo;
+}
+/* Nibble interval [lo, hi] that a block's child must overlap to hold iso. */
+typedef struct isocast__iso_nibbles { int32_t lo, hi; } isocast__iso_nibbles;
+static inline isocast__iso_nibbles isocast__iso_to_nibbles(isocast__range br, isocast__iso_codes c)
+{
+    isocast__iso_nibbles n;
+    int32_t span = (int32_t)br.hi - (int32_t)br.lo;
+    if (span <= 0) { n.lo = 0; n.hi = 15; return n; }
+    /* nibble v covers codes [lo + floor(v*span/15), lo + ceil(v*span/15)] */
+    n.lo = (int32_t)(((int64_t)(c.lo - (int32_t)br.lo) * 15) / span);
+    n.hi = (int32_t)((((int64_t)(c.hi - (int32_t)br.lo) * 15) + span - 1) / span);
+    if (c.lo < (int32_t)br.lo) n.lo = -1;
+    if (n.hi < 0) n.hi = -1;
+    return n;
+}
+static inline int isocast__nibble_hits(uint8_t nib, isocast__iso_nibbles n)
+{
+    return (int32_t)(nib & 15u) <= n.hi && (int32_t)(nib >> 4) >= n.lo;
+}
+/* Decoded value range of codes (for tests and Phase I statistics). */
+static inline double isocast__code_value(const isocast_index *x, int32_t code)
+{
+    return x->code_min + (double)code * x->code_scale;
+}
+
+/* ---- camera.c ------------------------------------------------------------------ */
+typedef struct isocast__camera {
+    int    projection;            /* isocast_projection */
+    double eye[3];                /* world */
+    double fwd[3], right[3], up[3];  /* orthonormal basis */
+    double half_w, half_h;        /* tan(fov/2)*aspect, tan(fov/2); or ortho half extents */
+    uint32_t width, height;
+} isocast__camera;
+
+isocast_status isocast__camera_setup(isocast__camera *cam, int projection, const double eye[3],
+                                     const double target[3], const double up[3], double fovy_deg,
+                                     double ortho_height, uint32_t width, uint32_t height);
+/* World ray through the centre of pixel (px, py), row 0 at the top; |dir| = 1. */
+void isocast__camera_ray(const isocast__camera *cam, double px, double py, double org[3], double dir[3]);
+
+/* ---- intersect.c ------------------------------------------------------------------
+ * The closed-solid rule: a point is inside iff g = f - iso >= 0.  Given a cell's
+ * 8 corner values g (iso already subtracted), the local entry point a and the
+ * local exit point e (in [0,1]^3, crossed coordinates snapped), finds the first
+ * s in [0,1] at which the class of g(a + s (e - a)) differs from ref_inside.    */
+typedef struct isocast__cell_hit {
+    double s;          /* local parameter of the hit in [0,1] */
+    int    touch;      /* 1 if a tangency (no sign change) */
+} isocast__cell_hit;
+
+/* Face-consistent trilinear evaluation: lerps along x, then y, then z. */
+static inline double isocast__trilerp(const double c[8], double u, double v, double w)
+{
+    double x00 = (1.0 - u) * c[0] + u * c[1];
+    double x10 = (1.0 - u) * c[2] + u * c[3];
+    double x01 = (1.0 - u) * c[4] + u * c[5];
+    double x11 = (1.0 - u) * c[6] + u * c[7];
+    double y0 = (1.0 - v) * x00 + v * x10;
+    double y1 = (1.0 - v) * x01 + v * x11;
+    return (1.0 - w) * y0 + w * y1;
+}
+
+/* Returns 1 and fills *hit when the class changes within the segment. */
+int isocast__intersect_cell(const double g[8], const double a[3], const double e[3],
+                            int ref_inside, isocast__cell_hit *hit);
+/* Gradient of the trilinear interpolant of c at local (u,v,w). */
+void isocast__trilinear_gradient(const double c[8], double u, double v, double w, double grad[3]);
+
+/* ---- traverse.c -------------------------------------------------------------------- */
+typedef struct isocast__counters {
+    uint64_t rays, steps, cells, hits, misses;
+} isocast__counters;
+
+typedef struct isocast__ray {
+    double   o[3], d[3];          /* index space; t is shared with world space */
+    double   inv[3];              /* 1/d, 0 where d == 0 */
+    int      zero[3];             /* d[a] == 0 (either sign) */
+    int32_t  cc[3];               /* for zero axes: the cell coordinate the ray lies in */
+    double   t0, t1;              /* the ray's extent inside the cell domain */
+    int      ref_inside;          /* class at t0 */
+} isocast__ray;
+
+typedef struct isocast__hit {
+    double   t;                   /* ray parameter (world distance for unit world dirs) */
+    uint32_t cell[3];
+    double   local[3];            /* hit position inside the cell, [0,1]^3 */
+    double   g[8];                /* the hit cell's corners minus iso */
+} isocast__hit;
+
+typedef struct isocast__trace_ctx {
+    const isocast_index *index;
+    double   iso;
+    isocast__iso_codes codes;
+    isocast__counters *count;
+} isocast__trace_ctx;
+
+/* Prepares an index-space ray from a world ray; returns 0 if it misses the
+ * cell domain entirely.  tmin/tmax bound the world ray parameter.           */
+int isocast__ray_setup(const isocast__trace_ctx *ctx, const double org[3], const double dir[3],
+                       double tmin, double tmax, isocast__ray *ray);
+/* The standard method: BONO tree, block octrees, cells, front to back. */
+int isocast__trace_standard(const isocast__trace_ctx *ctx, const isocast__ray *ray, isocast__hit *hit);
+
+/* ---- shade.c ------------------------------------------------------------------------- */
+typedef struct isocast__shade_params {
+    int    normal_method;
+    double surface[3], background[3];
+    double ambient;
+} isocast__shade_params;
+
+/* World-space unit normal at a hit, facing against the ray direction. */
+void isocast__hit_normal(const isocast_index *x, double iso, int method, const isocast__hit *hit,
+                         const double dir_world[3], float n_out[3]);
+void isocast__shade_diffuse(const isocast__shade_params *sp, const float n[3], const double dir_world[3],
+                            uint8_t rgba[4]);
+
+/* ---- pool.c: a persistent pool of pthreads ----------------------------------------------- */
+typedef struct isocast__pool isocast__pool;
+typedef void (*isocast__job_fn)(void *ctx, uint32_t thread_index);
+isocast_status isocast__pool_create(isocast__pool **out, uint32_t num_threads);
+uint32_t isocast__pool_size(const isocast__pool *p);
+/* Runs fn(ctx, i) for i in [0, size) on the pool; the caller runs i = 0. */
+void isocast__pool_run(isocast__pool *p, isocast__job_fn fn, void *ctx);
+void isocast__pool_destroy(isocast__pool *p);
+/* One-shot parallel loop for builders: fn(ctx, begin, end) over [0, n). */
+typedef void (*isocast__range_fn)(void *ctx, uint64_t begin, uint64_t end);
+isocast_status isocast__parallel_for(uint64_t n, uint32_t num_threads, isocast__range_fn fn, void *ctx);
+
+/* ---- png.c ----------------------------------------------------------------------------------- */
+isocast_status isocast__png_write_rgba8(const char *path, uint32_t w, uint32_t h, const uint8_t *rgba);
+isocast_status isocast__png_write_gray16(const char *path, uint32_t w, uint32_t h, const uint16_t *gray);
+
+#endif /* ISOCAST_INTERNAL_H */

@@ -1,0 +1,2 @@
+/* png.c - placeholder until written. */
+#include "isocast_internal.h"

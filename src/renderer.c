@@ -1,0 +1,2 @@
+/* renderer.c - placeholder until written. */
+#include "isocast_internal.h"

@@ -1,0 +1,2 @@
+/* shade.c - placeholder until written. */
+#include "isocast_internal.h"

@@ -1,0 +1,2 @@
+/* synth.c - placeholder until written. */
+#include "isocast_internal.h"

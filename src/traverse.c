@@ -1,0 +1,2 @@
+/* traverse.c - placeholder until written. */
+#include "isocast_internal.h"
