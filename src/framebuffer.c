@@ -1,2 +1,60 @@
-/* framebuffer.c - placeholder until written. */
+/* framebuffer.c - the output channels of a renderer, and their copy-out. */
 #include "isocast_internal.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+size_t isocast_channel_pixel_size(isocast_channel channel)
+{
+    switch (channel) {
+    case ISOCAST_CHANNEL_COLOR:  return 4;
+    case ISOCAST_CHANNEL_DEPTH:  return sizeof(float);
+    case ISOCAST_CHANNEL_NORMAL: return 3 * sizeof(float);
+    case ISOCAST_CHANNEL_CELL:   return sizeof(uint32_t);
+    }
+    return 0;
+}
+
+static isocast_status grow(void **p, size_t bytes, int want)
+{
+    void *q;
+    if (!want) { free(*p); *p = NULL; return ISOCAST_OK; }
+    q = realloc(*p, bytes ? bytes : 1);
+    if (!q) return isocast__fail(ISOCAST_ERR_OUT_OF_MEMORY, "framebuffer of %zu bytes", bytes);
+    *p = q;
+    return ISOCAST_OK;
+}
+
+isocast_status isocast__fb_resize(isocast__framebuffer *fb, uint32_t w, uint32_t h, int channels)
+{
+    size_t n = (size_t)w * h;
+    isocast_status st;
+    if (fb->width == w && fb->height == h && fb->channels == channels) return ISOCAST_OK;
+    fb->channels = 0;
+    if ((st = grow((void **)&fb->rgba, n * 4, channels & ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_COLOR))) ||
+        (st = grow((void **)&fb->depth, n * sizeof(float), channels & ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_DEPTH))) ||
+        (st = grow((void **)&fb->normal, n * 3 * sizeof(float), channels & ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_NORMAL))) ||
+        (st = grow((void **)&fb->cell, n * sizeof(uint32_t), channels & ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_CELL))))
+        return st;
+    fb->width = w;
+    fb->height = h;
+    fb->channels = channels;
+    return ISOCAST_OK;
+}
+
+void isocast__fb_free(isocast__framebuffer *fb)
+{
+    free(fb->rgba);
+    free(fb->depth);
+    free(fb->normal);
+    free(fb->cell);
+    memset(fb, 0, sizeof *fb);
+}
+
+void isocast__fb_clear_pixel(isocast__framebuffer *fb, size_t i, const uint8_t background[4])
+{
+    if (fb->rgba) memcpy(fb->rgba + 4 * i, background, 4);
+    if (fb->depth) fb->depth[i] = INFINITY;
+    if (fb->normal) fb->normal[3 * i] = fb->normal[3 * i + 1] = fb->normal[3 * i + 2] = 0.0f;
+    if (fb->cell) fb->cell[i] = UINT32_MAX;
+}

@@ -209,7 +209,7 @@ typedef struct isocast__iso_codes { int32_t lo, hi; } isocast__iso_codes;
 isocast__iso_codes isocast__iso_to_codes(const isocast_index *x, double iso);
 static inline int isocast__range_hits(isocast__range r, isocast__iso_codes c)
 {
-    return (int32_t)r.lo <= c.hi && (int32_t)r.hi >= c.lo;
+    return (int32_t)r.lo <= c.hi && (int32_t)r.hi >= c.lo && r.lo <= r.hi;
 }
 /* Nibble interval [lo, hi] that a block's child must overlap to hold iso. */
 typedef struct isocast__iso_nibbles { int32_t lo, hi; } isocast__iso_nibbles;
@@ -217,7 +217,7 @@ static inline isocast__iso_nibbles isocast__iso_to_nibbles(isocast__range br, is
 {
     isocast__iso_nibbles n;
     int32_t span = (int32_t)br.hi - (int32_t)br.lo;
-    if (span <= 0) { n.lo = 0; n.hi = 15; return n; }
+    if (span <= 0) { n.lo = 0; n.hi = 0; return n; }   /* every non-empty child is (0,0) */
     /* nibble v covers codes [lo + floor(v*span/15), lo + ceil(v*span/15)] */
     n.lo = (int32_t)(((int64_t)(c.lo - (int32_t)br.lo) * 15) / span);
     n.hi = (int32_t)((((int64_t)(c.hi - (int32_t)br.lo) * 15) + span - 1) / span);
@@ -227,7 +227,8 @@ static inline isocast__iso_nibbles isocast__iso_to_nibbles(isocast__range br, is
 }
 static inline int isocast__nibble_hits(uint8_t nib, isocast__iso_nibbles n)
 {
-    return (int32_t)(nib & 15u) <= n.hi && (int32_t)(nib >> 4) >= n.lo;
+    int32_t lo = (int32_t)(nib & 15u), hi = (int32_t)(nib >> 4);
+    return lo <= n.hi && hi >= n.lo && lo <= hi;
 }
 /* Decoded value range of codes (for tests and Phase I statistics). */
 static inline double isocast__code_value(const isocast_index *x, int32_t code)
@@ -272,9 +273,11 @@ static inline double isocast__trilerp(const double c[8], double u, double v, dou
     return (1.0 - w) * y0 + w * y1;
 }
 
-/* Returns 1 and fills *hit when the class changes within the segment. */
+/* Returns 1 and fills *hit when the class changes within the segment.
+ * steps > 0: that many regula falsi steps after isolation (Marmitt et al.);
+ * steps == 0: Illinois iterations until the bracket is a few ulps wide.      */
 int isocast__intersect_cell(const double g[8], const double a[3], const double e[3],
-                            int ref_inside, isocast__cell_hit *hit);
+                            int ref_inside, int steps, isocast__cell_hit *hit);
 /* Gradient of the trilinear interpolant of c at local (u,v,w). */
 void isocast__trilinear_gradient(const double c[8], double u, double v, double w, double grad[3]);
 
@@ -303,6 +306,7 @@ typedef struct isocast__trace_ctx {
     const isocast_index *index;
     double   iso;
     isocast__iso_codes codes;
+    int      refine_steps;        /* see isocast__intersect_cell */
     isocast__counters *count;
 } isocast__trace_ctx;
 
@@ -310,6 +314,9 @@ typedef struct isocast__trace_ctx {
  * cell domain entirely.  tmin/tmax bound the world ray parameter.           */
 int isocast__ray_setup(const isocast__trace_ctx *ctx, const double org[3], const double dir[3],
                        double tmin, double tmax, isocast__ray *ray);
+/* One block's octree and cells over [t0, t1] (its slab interval). */
+int isocast__trace_block(const isocast__trace_ctx *ctx, const isocast__ray *ray, uint64_t id,
+                         double t0, double t1, isocast__hit *hit);
 /* The standard method: BONO tree, block octrees, cells, front to back. */
 int isocast__trace_standard(const isocast__trace_ctx *ctx, const isocast__ray *ray, isocast__hit *hit);
 
@@ -337,6 +344,25 @@ void isocast__pool_destroy(isocast__pool *p);
 /* One-shot parallel loop for builders: fn(ctx, begin, end) over [0, n). */
 typedef void (*isocast__range_fn)(void *ctx, uint64_t begin, uint64_t end);
 isocast_status isocast__parallel_for(uint64_t n, uint32_t num_threads, isocast__range_fn fn, void *ctx);
+
+/* ---- framebuffer.c ------------------------------------------------------------------------ */
+typedef struct isocast__framebuffer {
+    uint32_t  width, height;
+    int       channels;           /* bitmask of ISOCAST_CHANNEL_BIT(...) held */
+    uint8_t  *rgba;
+    float    *depth;
+    float    *normal;
+    uint32_t *cell;
+} isocast__framebuffer;
+
+#define ISOCAST__ALL_CHANNELS (ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_COLOR) | \
+    ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_DEPTH) | ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_NORMAL) | \
+    ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_CELL))
+
+isocast_status isocast__fb_resize(isocast__framebuffer *fb, uint32_t w, uint32_t h, int channels);
+void isocast__fb_free(isocast__framebuffer *fb);
+/* Writes one pixel's outputs; hit == NULL for a miss. */
+void isocast__fb_clear_pixel(isocast__framebuffer *fb, size_t i, const uint8_t background[4]);
 
 /* ---- png.c ----------------------------------------------------------------------------------- */
 isocast_status isocast__png_write_rgba8(const char *path, uint32_t w, uint32_t h, const uint8_t *rgba);

@@ -1,2 +1,800 @@
-/* renderer.c - placeholder until written. */
+/* renderer.c - the renderer handle: staged parameters, the frame lifecycle
+ * (render / wait / cancel / callbacks) and the standard method's tile loop.
+ *
+ * Each renderer owns a coordinator thread and a persistent worker pool.
+ * render() snapshots the staged parameters and wakes the coordinator, which
+ * runs the frame on the pool (it is worker 0 itself), delivers the callbacks
+ * (so they are never concurrent and never under a lock) and finally drops the
+ * reference the frame holds on the renderer.                                 */
 #include "isocast_internal.h"
+
+#include <errno.h>
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#define ISOCAST__MAX_THREADS 256
+#define ISOCAST__MAX_IMAGE 16384
+
+typedef struct settings {
+    double  iso;
+    int32_t width, height, num_threads, mode, channels, tile;
+    double  eye[3], target[3], up[3], fovy, ortho_height;
+    int32_t projection, normal_method;
+    double  surface[3], background[3], ambient;
+} settings;
+
+enum { STATE_IDLE = 0, STATE_RUNNING = 1, STATE_DELIVERING = 2 };
+
+typedef struct thread_slot {
+    isocast__counters count;
+    uint64_t tasks;
+    double   phase2_ms;
+    char     pad[64];               /* keep the slots of two threads off one cache line */
+} thread_slot;
+
+struct isocast_renderer {
+    isocast__refcount rc;
+    isocast_index    *index;
+    pthread_mutex_t   lock;
+    pthread_cond_t    wake;         /* coordinator: a frame was requested or shutdown */
+    pthread_cond_t    done;         /* waiters: a frame finished */
+    pthread_t         coordinator;
+    int               shutdown, self_destroy, request;
+    settings          staged, frame;
+    int               state;
+    uint64_t          next_id, current_id, last_done_id;
+    isocast_status    last_status;
+    int               fb_valid;
+    int               cancel;       /* atomic */
+    isocast_frame_fn  fn;
+    void             *user_data;
+    double            t_render;
+    isocast__pool    *pool;
+    isocast__framebuffer fb;
+    isocast__camera   cam;
+    isocast_frame_stats stats;
+    thread_slot      *slots;
+    uint32_t          num_slots;
+    /* the frame's tile loop */
+    uint32_t          tiles_x, tiles_y, tiles_total;
+    uint32_t          next_tile, tiles_done;   /* atomic */
+    uint32_t          last_progress_tiles;
+    uint8_t           background8[4];
+    isocast__shade_params shade;
+};
+
+/* ---------------------------------------------------------------- defaults --- */
+
+static void default_settings(settings *s, const isocast_index *x)
+{
+    const isocast_volume *v = x->volume;
+    memset(s, 0, sizeof *s);
+    if (v->suggested_iso == v->suggested_iso) s->iso = v->suggested_iso;
+    else if (v->vmin == v->vmin) s->iso = 0.5 * (v->vmin + v->vmax);
+    s->width = s->height = 512;
+    s->mode = ISOCAST_MODE_STANDARD;
+    s->channels = ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_COLOR) | ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_DEPTH);
+    s->tile = 16;
+    s->fovy = 30.0;
+    s->ortho_height = 1.0;
+    s->projection = ISOCAST_PROJECTION_PERSPECTIVE;
+    s->normal_method = ISOCAST_NORMAL_CENTRAL;
+    s->surface[0] = 0.9; s->surface[1] = 0.85; s->surface[2] = 0.75;
+    s->ambient = 0.1;
+}
+
+/* Eye on a sphere around the volume centre: the paper's test views. */
+static void orbit(settings *s, const isocast_volume *v, double phi_deg, double theta_deg, double zoom)
+{
+    const double deg = 3.14159265358979323846 / 180.0;
+    double c[3], r2 = 0.0, dist, ph = phi_deg * deg, th = theta_deg * deg;
+    int a;
+    for (a = 0; a < 3; a++) {
+        double ext = (double)(v->dims[a] > 1 ? v->dims[a] - 1 : 1) * v->spacing[a];
+        c[a] = v->origin[a] + 0.5 * (double)(v->dims[a] - 1) * v->spacing[a];
+        r2 += 0.25 * ext * ext;
+    }
+    /* Far: the bounding sphere fits the 30 degree field of view. */
+    dist = sqrt(r2) / sin(0.5 * 30.0 * deg);
+    s->eye[0] = c[0] + dist * sin(ph) * cos(th);
+    s->eye[1] = c[1] + dist * sin(ph) * sin(th);
+    s->eye[2] = c[2] + dist * cos(ph);
+    for (a = 0; a < 3; a++) s->target[a] = c[a];
+    s->up[0] = 0.0; s->up[1] = 0.0; s->up[2] = 1.0;
+    if (fabs(sin(ph)) < 1e-6) { s->up[1] = 1.0; s->up[2] = 0.0; }
+    s->fovy = 2.0 * atan(tan(0.5 * 30.0 * deg) / zoom) / deg;
+    s->projection = ISOCAST_PROJECTION_PERSPECTIVE;
+}
+
+/* ------------------------------------------------------------------ frames --- */
+
+static void emit(isocast_renderer *r, isocast_frame_event ev, isocast_status st)
+{
+    isocast_frame_info info;
+    if (!r->fn) return;
+    memset(&info, 0, sizeof info);
+    info.size = sizeof info;
+    info.frame_id = r->current_id;
+    info.event = ev;
+    info.status = st;
+    info.tiles_done = __atomic_load_n(&r->tiles_done, __ATOMIC_RELAXED);
+    info.tiles_total = r->tiles_total;
+    info.progress = r->tiles_total ? (float)info.tiles_done / (float)r->tiles_total : 1.0f;
+    info.width = (uint32_t)r->frame.width;
+    info.height = (uint32_t)r->frame.height;
+    if (ev == ISOCAST_FRAME_DONE && st == ISOCAST_OK) {
+        info.rgba8 = r->fb.rgba;
+        info.depth = r->fb.depth;
+        info.stats = &r->stats;
+    }
+    if (r->fn(&info, r->user_data) != 0) __atomic_store_n(&r->cancel, 1, __ATOMIC_RELAXED);
+}
+
+static void shade_pixel(isocast_renderer *r, size_t i, const isocast__hit *hit, const double dir[3],
+                        int need_normal)
+{
+    isocast__framebuffer *fb = &r->fb;
+    float n[3] = {0.0f, 0.0f, 0.0f};
+    if (need_normal) isocast__hit_normal(r->index, r->frame.iso, r->frame.normal_method, hit, dir, n);
+    if (fb->rgba) isocast__shade_diffuse(&r->shade, n, dir, fb->rgba + 4 * i);
+    if (fb->depth) fb->depth[i] = (float)hit->t;
+    if (fb->normal) { fb->normal[3 * i] = n[0]; fb->normal[3 * i + 1] = n[1]; fb->normal[3 * i + 2] = n[2]; }
+    if (fb->cell) {
+        const uint32_t *c = r->index->cells;
+        fb->cell[i] = (uint32_t)(hit->cell[0] + (uint64_t)c[0] * (hit->cell[1] + (uint64_t)c[1] * hit->cell[2]));
+    }
+}
+
+static void render_tile(isocast_renderer *r, const isocast__trace_ctx *ctx, uint32_t tile)
+{
+    const settings *s = &r->frame;
+    uint32_t T = (uint32_t)s->tile, x0 = (tile % r->tiles_x) * T, y0 = (tile / r->tiles_x) * T;
+    uint32_t x1 = x0 + T < (uint32_t)s->width ? x0 + T : (uint32_t)s->width;
+    uint32_t y1 = y0 + T < (uint32_t)s->height ? y0 + T : (uint32_t)s->height;
+    int need_normal = (r->fb.rgba != NULL) || (r->fb.normal != NULL);
+    uint32_t px, py;
+    for (py = y0; py < y1; py++)
+        for (px = x0; px < x1; px++) {
+            size_t i = (size_t)py * (uint32_t)s->width + px;
+            double org[3], dir[3];
+            isocast__ray ray;
+            isocast__hit hit;
+            isocast__camera_ray(&r->cam, px, py, org, dir);
+            if (isocast__ray_setup(ctx, org, dir, 0.0, INFINITY, &ray)) {
+                ctx->count->rays++;
+                if (isocast__trace_standard(ctx, &ray, &hit)) {
+                    ctx->count->hits++;
+                    shade_pixel(r, i, &hit, dir, need_normal);
+                    continue;
+                }
+                ctx->count->misses++;
+            }
+            isocast__fb_clear_pixel(&r->fb, i, r->background8);
+        }
+}
+
+/* Progress from worker 0 (the coordinator), throttled to about 1/32 steps. */
+static void maybe_progress(isocast_renderer *r)
+{
+    uint32_t done = __atomic_load_n(&r->tiles_done, __ATOMIC_RELAXED);
+    if (!r->fn || done - r->last_progress_tiles < (r->tiles_total + 31u) / 32u) return;
+    r->last_progress_tiles = done;
+    emit(r, ISOCAST_FRAME_PROGRESS, ISOCAST_OK);
+}
+
+static void tiles_job(void *p, uint32_t thread)
+{
+    isocast_renderer *r = (isocast_renderer *)p;
+    thread_slot *slot = &r->slots[thread];
+    isocast__trace_ctx ctx;
+    double t0 = isocast__now_ms();
+    ctx.index = r->index;
+    ctx.iso = r->frame.iso;
+    ctx.codes = isocast__iso_to_codes(r->index, r->frame.iso);
+    ctx.refine_steps = 2;
+    ctx.count = &slot->count;
+    for (;;) {
+        uint32_t tile;
+        if (__atomic_load_n(&r->cancel, __ATOMIC_RELAXED)) break;
+        tile = __atomic_fetch_add(&r->next_tile, 1u, __ATOMIC_RELAXED);
+        if (tile >= r->tiles_total) break;
+        render_tile(r, &ctx, tile);
+        slot->tasks++;
+        __atomic_fetch_add(&r->tiles_done, 1u, __ATOMIC_RELEASE);
+        if (thread == 0) maybe_progress(r);
+    }
+    slot->phase2_ms = isocast__now_ms() - t0;
+}
+
+static isocast_status prepare_frame(isocast_renderer *r)
+{
+    const settings *s = &r->frame;
+    uint32_t threads = s->num_threads ? (uint32_t)s->num_threads : isocast__online_cpus();
+    isocast_status st;
+    int i;
+    if (!r->pool || isocast__pool_size(r->pool) != threads) {
+        isocast__pool_destroy(r->pool);
+        r->pool = NULL;
+        if ((st = isocast__pool_create(&r->pool, threads)) != ISOCAST_OK) return st;
+    }
+    if (r->num_slots < threads) {
+        thread_slot *ns = (thread_slot *)realloc(r->slots, threads * sizeof *ns);
+        if (!ns) return isocast__fail(ISOCAST_ERR_OUT_OF_MEMORY, "thread statistics");
+        r->slots = ns;
+        r->num_slots = threads;
+    }
+    memset(r->slots, 0, r->num_slots * sizeof *r->slots);
+    st = isocast__fb_resize(&r->fb, (uint32_t)s->width, (uint32_t)s->height, s->channels);
+    if (st != ISOCAST_OK) return st;
+    r->shade.normal_method = s->normal_method;
+    r->shade.ambient = s->ambient;
+    for (i = 0; i < 3; i++) {
+        r->shade.surface[i] = s->surface[i];
+        r->shade.background[i] = s->background[i];
+        r->background8[i] = (uint8_t)(s->background[i] * 255.0 + 0.5);
+    }
+    r->background8[3] = 0;
+    r->tiles_x = ((uint32_t)s->width + (uint32_t)s->tile - 1u) / (uint32_t)s->tile;
+    r->tiles_y = ((uint32_t)s->height + (uint32_t)s->tile - 1u) / (uint32_t)s->tile;
+    r->tiles_total = r->tiles_x * r->tiles_y;
+    r->next_tile = r->tiles_done = r->last_progress_tiles = 0;
+    return ISOCAST_OK;
+}
+
+static void collect_stats(isocast_renderer *r, uint32_t threads)
+{
+    isocast_frame_stats *fs = &r->stats;
+    uint32_t i;
+    memset(fs, 0, sizeof *fs);
+    fs->size = sizeof *fs;
+    fs->frame_id = r->current_id;
+    fs->width = (uint32_t)r->frame.width;
+    fs->height = (uint32_t)r->frame.height;
+    fs->num_threads = threads;
+    fs->render_mode = (uint32_t)r->frame.mode;
+    for (i = 0; i < threads; i++) {
+        const thread_slot *t = &r->slots[i];
+        fs->rays_cast += t->count.rays;
+        fs->traversal_steps += t->count.steps;
+        fs->cells_tested += t->count.cells;
+        fs->hits += t->count.hits;
+        fs->misses += t->count.misses;
+        if (t->phase2_ms > fs->time_phase2_ms) fs->time_phase2_ms = t->phase2_ms;
+    }
+}
+
+static void run_frame(isocast_renderer *r)
+{
+    isocast_status st = prepare_frame(r);
+    uint32_t threads = r->pool ? isocast__pool_size(r->pool) : 0;
+    if (st == ISOCAST_OK) {
+        isocast__pool_run(r->pool, tiles_job, r);
+        if (__atomic_load_n(&r->cancel, __ATOMIC_RELAXED))
+            st = isocast__fail(ISOCAST_ERR_CANCELLED, "frame %llu was cancelled",
+                               (unsigned long long)r->current_id);
+        collect_stats(r, threads);
+        r->stats.time_total_ms = isocast__now_ms() - r->t_render;
+    }
+    pthread_mutex_lock(&r->lock);
+    r->state = STATE_DELIVERING;
+    r->fb_valid = st == ISOCAST_OK;
+    pthread_mutex_unlock(&r->lock);
+    emit(r, ISOCAST_FRAME_DONE, st);
+    pthread_mutex_lock(&r->lock);
+    r->state = STATE_IDLE;
+    r->last_done_id = r->current_id;
+    r->last_status = st;
+    pthread_cond_broadcast(&r->done);
+    pthread_mutex_unlock(&r->lock);
+}
+
+static void renderer_free(isocast_renderer *r)
+{
+    isocast__pool_destroy(r->pool);
+    isocast__fb_free(&r->fb);
+    free(r->slots);
+    pthread_cond_destroy(&r->done);
+    pthread_cond_destroy(&r->wake);
+    pthread_mutex_destroy(&r->lock);
+    isocast_index_release(r->index);
+    free(r);
+}
+
+static void *coordinator_main(void *p)
+{
+    isocast_renderer *r = (isocast_renderer *)p;
+    int self;
+    pthread_mutex_lock(&r->lock);
+    for (;;) {
+        while (!r->shutdown && !r->request) pthread_cond_wait(&r->wake, &r->lock);
+        if (r->shutdown) break;
+        r->request = 0;
+        pthread_mutex_unlock(&r->lock);
+        run_frame(r);
+        isocast_renderer_release(r);            /* the frame's reference; may end the renderer */
+        pthread_mutex_lock(&r->lock);
+    }
+    self = r->self_destroy;
+    pthread_mutex_unlock(&r->lock);
+    if (self) {
+        pthread_detach(pthread_self());
+        renderer_free(r);
+    }
+    return NULL;
+}
+
+/* ------------------------------------------------------------------ handle --- */
+
+isocast_status isocast_renderer_create(isocast_renderer **out, isocast_index *index)
+{
+    isocast_renderer *r;
+    if (!out) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "out is NULL");
+    *out = NULL;
+    if (!index) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "index is NULL");
+    r = (isocast_renderer *)calloc(1, sizeof *r);
+    if (!r) return isocast__fail(ISOCAST_ERR_OUT_OF_MEMORY, "renderer");
+    isocast__ref_init(&r->rc);
+    r->index = isocast_index_retain(index);
+    pthread_mutex_init(&r->lock, NULL);
+    pthread_cond_init(&r->wake, NULL);
+    pthread_cond_init(&r->done, NULL);
+    default_settings(&r->staged, index);
+    orbit(&r->staged, index->volume, 60.0, 30.0, 1.0);
+    if (pthread_create(&r->coordinator, NULL, coordinator_main, r) != 0) {
+        pthread_cond_destroy(&r->done);
+        pthread_cond_destroy(&r->wake);
+        pthread_mutex_destroy(&r->lock);
+        isocast_index_release(r->index);
+        free(r);
+        return isocast__fail(ISOCAST_ERR_OUT_OF_MEMORY, "cannot start the renderer's thread");
+    }
+    *out = r;
+    return ISOCAST_OK;
+}
+
+isocast_renderer *isocast_renderer_retain(isocast_renderer *r)
+{
+    if (r) isocast__ref_inc(&r->rc);
+    return r;
+}
+
+void isocast_renderer_release(isocast_renderer *r)
+{
+    int self;
+    if (!r || !isocast__ref_dec(&r->rc)) return;
+    pthread_mutex_lock(&r->lock);
+    r->shutdown = 1;
+    self = pthread_equal(pthread_self(), r->coordinator);
+    r->self_destroy = self;
+    pthread_cond_broadcast(&r->wake);
+    pthread_mutex_unlock(&r->lock);
+    if (self) return;                         /* the coordinator frees it on its way out */
+    pthread_join(r->coordinator, NULL);
+    renderer_free(r);
+}
+
+/* -------------------------------------------------------------- parameters --- */
+
+static isocast_status wrong_type(isocast_param p, const char *type)
+{
+    return isocast__fail(ISOCAST_ERR_UNSUPPORTED, "parameter %d is unknown or not of type %s", (int)p, type);
+}
+
+isocast_status isocast_renderer_set_int(isocast_renderer *r, isocast_param p, int32_t value)
+{
+    settings *s;
+    isocast_status st = ISOCAST_OK;
+    if (!r) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "renderer is NULL");
+    pthread_mutex_lock(&r->lock);
+    s = &r->staged;
+    switch (p) {
+    case ISOCAST_PARAM_IMAGE_WIDTH:
+    case ISOCAST_PARAM_IMAGE_HEIGHT:
+        if (value < 1 || value > ISOCAST__MAX_IMAGE)
+            st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "image size %d: use 1..%d", value, ISOCAST__MAX_IMAGE);
+        else if (p == ISOCAST_PARAM_IMAGE_WIDTH) s->width = value;
+        else s->height = value;
+        break;
+    case ISOCAST_PARAM_NUM_THREADS:
+        if (value < 0 || value > ISOCAST__MAX_THREADS)
+            st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "num_threads %d: use 0..%d", value, ISOCAST__MAX_THREADS);
+        else s->num_threads = value;
+        break;
+    case ISOCAST_PARAM_RENDER_MODE:
+        if (value != ISOCAST_MODE_STANDARD)
+            st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "render mode %d is unknown", value);
+        else s->mode = value;
+        break;
+    case ISOCAST_PARAM_CHANNELS:
+        if (value & ~ISOCAST__ALL_CHANNELS)
+            st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "channel mask 0x%x has unknown bits", (unsigned)value);
+        else s->channels = value;
+        break;
+    case ISOCAST_PARAM_TILE_SIZE:
+        if (value != 8 && value != 16)
+            st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "tile size %d: use 8 or 16", value);
+        else s->tile = value;
+        break;
+    case ISOCAST_PARAM_CAMERA_PROJECTION:
+        if (value != ISOCAST_PROJECTION_PERSPECTIVE && value != ISOCAST_PROJECTION_ORTHOGRAPHIC)
+            st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "projection %d is unknown", value);
+        else s->projection = value;
+        break;
+    case ISOCAST_PARAM_NORMAL_METHOD:
+        if (value < ISOCAST_NORMAL_CENTRAL || value > ISOCAST_NORMAL_ANALYTIC)
+            st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "normal method %d is unknown", value);
+        else s->normal_method = value;
+        break;
+    default:
+        st = wrong_type(p, "int");
+    }
+    pthread_mutex_unlock(&r->lock);
+    return st;
+}
+
+isocast_status isocast_renderer_set_double(isocast_renderer *r, isocast_param p, double value)
+{
+    settings *s;
+    isocast_status st = ISOCAST_OK;
+    if (!r) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "renderer is NULL");
+    pthread_mutex_lock(&r->lock);
+    s = &r->staged;
+    switch (p) {
+    case ISOCAST_PARAM_ISOVALUE:
+        if (!isfinite(value)) st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "isovalue must be finite");
+        else s->iso = value;
+        break;
+    case ISOCAST_PARAM_CAMERA_FOVY:
+        if (!(value > 0.0 && value < 180.0))
+            st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "field of view %g: use (0, 180) degrees", value);
+        else s->fovy = value;
+        break;
+    case ISOCAST_PARAM_CAMERA_ORTHO_HEIGHT:
+        if (!(value > 0.0) || !isfinite(value))
+            st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "ortho height %g must be positive", value);
+        else s->ortho_height = value;
+        break;
+    case ISOCAST_PARAM_AMBIENT:
+        if (!(value >= 0.0 && value <= 1.0))
+            st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "ambient %g: use 0..1", value);
+        else s->ambient = value;
+        break;
+    default:
+        st = wrong_type(p, "float");
+    }
+    pthread_mutex_unlock(&r->lock);
+    return st;
+}
+
+isocast_status isocast_renderer_set_float(isocast_renderer *r, isocast_param p, float value)
+{
+    return isocast_renderer_set_double(r, p, (double)value);
+}
+
+isocast_status isocast_renderer_set_vec3(isocast_renderer *r, isocast_param p, isocast_vec3f value)
+{
+    double v[3];
+    double *dst = NULL;
+    isocast_status st = ISOCAST_OK;
+    int a, color = 0;
+    if (!r) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "renderer is NULL");
+    v[0] = value.x; v[1] = value.y; v[2] = value.z;
+    for (a = 0; a < 3; a++)
+        if (!isfinite(v[a])) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "vector must be finite");
+    pthread_mutex_lock(&r->lock);
+    switch (p) {
+    case ISOCAST_PARAM_CAMERA_EYE:       dst = r->staged.eye; break;
+    case ISOCAST_PARAM_CAMERA_TARGET:    dst = r->staged.target; break;
+    case ISOCAST_PARAM_CAMERA_UP:        dst = r->staged.up; break;
+    case ISOCAST_PARAM_SURFACE_COLOR:    dst = r->staged.surface; color = 1; break;
+    case ISOCAST_PARAM_BACKGROUND_COLOR: dst = r->staged.background; color = 1; break;
+    default: st = wrong_type(p, "vec3");
+    }
+    if (dst && color)
+        for (a = 0; a < 3; a++)
+            if (!(v[a] >= 0.0 && v[a] <= 1.0)) {
+                st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "colour components must be in 0..1");
+                dst = NULL;
+                break;
+            }
+    if (dst) for (a = 0; a < 3; a++) dst[a] = v[a];
+    pthread_mutex_unlock(&r->lock);
+    return st;
+}
+
+isocast_status isocast_renderer_get_int(isocast_renderer *r, isocast_param p, int32_t *out)
+{
+    isocast_status st = ISOCAST_OK;
+    const settings *s;
+    if (!out) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "out is NULL");
+    *out = 0;
+    if (!r) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "renderer is NULL");
+    pthread_mutex_lock(&r->lock);
+    s = &r->staged;
+    switch (p) {
+    case ISOCAST_PARAM_IMAGE_WIDTH:       *out = s->width; break;
+    case ISOCAST_PARAM_IMAGE_HEIGHT:      *out = s->height; break;
+    case ISOCAST_PARAM_NUM_THREADS:       *out = s->num_threads; break;
+    case ISOCAST_PARAM_RENDER_MODE:       *out = s->mode; break;
+    case ISOCAST_PARAM_CHANNELS:          *out = s->channels; break;
+    case ISOCAST_PARAM_TILE_SIZE:         *out = s->tile; break;
+    case ISOCAST_PARAM_CAMERA_PROJECTION: *out = s->projection; break;
+    case ISOCAST_PARAM_NORMAL_METHOD:     *out = s->normal_method; break;
+    default: st = wrong_type(p, "int");
+    }
+    pthread_mutex_unlock(&r->lock);
+    return st;
+}
+
+isocast_status isocast_renderer_get_double(isocast_renderer *r, isocast_param p, double *out)
+{
+    isocast_status st = ISOCAST_OK;
+    const settings *s;
+    if (!out) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "out is NULL");
+    *out = 0.0;
+    if (!r) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "renderer is NULL");
+    pthread_mutex_lock(&r->lock);
+    s = &r->staged;
+    switch (p) {
+    case ISOCAST_PARAM_ISOVALUE:            *out = s->iso; break;
+    case ISOCAST_PARAM_CAMERA_FOVY:         *out = s->fovy; break;
+    case ISOCAST_PARAM_CAMERA_ORTHO_HEIGHT: *out = s->ortho_height; break;
+    case ISOCAST_PARAM_AMBIENT:             *out = s->ambient; break;
+    default: st = wrong_type(p, "float");
+    }
+    pthread_mutex_unlock(&r->lock);
+    return st;
+}
+
+isocast_status isocast_renderer_get_float(isocast_renderer *r, isocast_param p, float *out)
+{
+    double d;
+    isocast_status st;
+    if (!out) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "out is NULL");
+    st = isocast_renderer_get_double(r, p, &d);
+    *out = (float)d;
+    return st;
+}
+
+isocast_status isocast_renderer_get_vec3(isocast_renderer *r, isocast_param p, isocast_vec3f *out)
+{
+    isocast_status st = ISOCAST_OK;
+    const double *src = NULL;
+    if (!out) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "out is NULL");
+    out->x = out->y = out->z = 0.0f;
+    if (!r) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "renderer is NULL");
+    pthread_mutex_lock(&r->lock);
+    switch (p) {
+    case ISOCAST_PARAM_CAMERA_EYE:       src = r->staged.eye; break;
+    case ISOCAST_PARAM_CAMERA_TARGET:    src = r->staged.target; break;
+    case ISOCAST_PARAM_CAMERA_UP:        src = r->staged.up; break;
+    case ISOCAST_PARAM_SURFACE_COLOR:    src = r->staged.surface; break;
+    case ISOCAST_PARAM_BACKGROUND_COLOR: src = r->staged.background; break;
+    default: st = wrong_type(p, "vec3");
+    }
+    if (src) { out->x = (float)src[0]; out->y = (float)src[1]; out->z = (float)src[2]; }
+    pthread_mutex_unlock(&r->lock);
+    return st;
+}
+
+isocast_status isocast_renderer_set_orbit(isocast_renderer *r, float phi_deg, float theta_deg, float zoom)
+{
+    if (!r) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "renderer is NULL");
+    if (!isfinite(phi_deg) || !isfinite(theta_deg) || !(zoom > 0.0f) || !isfinite(zoom))
+        return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "orbit angles must be finite and zoom positive");
+    pthread_mutex_lock(&r->lock);
+    orbit(&r->staged, r->index->volume, phi_deg, theta_deg, zoom);
+    pthread_mutex_unlock(&r->lock);
+    return ISOCAST_OK;
+}
+
+/* ------------------------------------------------------------------ frames --- */
+
+isocast_status isocast_renderer_render(isocast_renderer *r, isocast_frame_fn fn, void *user_data,
+                                       uint64_t *frame_id_out)
+{
+    isocast_status st;
+    settings s;
+    if (frame_id_out) *frame_id_out = 0;
+    if (!r) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "renderer is NULL");
+    pthread_mutex_lock(&r->lock);
+    if (r->state != STATE_IDLE) {
+        pthread_mutex_unlock(&r->lock);
+        return isocast__fail(ISOCAST_ERR_INVALID_OPERATION, "frame %llu is still in flight",
+                             (unsigned long long)r->current_id);
+    }
+    s = r->staged;
+    st = isocast__camera_setup(&r->cam, s.projection, s.eye, s.target, s.up, s.fovy, s.ortho_height,
+                               (uint32_t)s.width, (uint32_t)s.height);
+    if (st != ISOCAST_OK) { pthread_mutex_unlock(&r->lock); return st; }
+    r->frame = s;
+    r->state = STATE_RUNNING;
+    r->fb_valid = 0;
+    r->current_id = ++r->next_id;
+    r->fn = fn;
+    r->user_data = user_data;
+    r->t_render = isocast__now_ms();
+    __atomic_store_n(&r->cancel, 0, __ATOMIC_RELAXED);
+    isocast__ref_inc(&r->rc);                  /* the frame holds the renderer */
+    r->request = 1;
+    pthread_cond_signal(&r->wake);
+    if (frame_id_out) *frame_id_out = r->current_id;
+    pthread_mutex_unlock(&r->lock);
+    return ISOCAST_OK;
+}
+
+isocast_status isocast_renderer_wait(isocast_renderer *r, uint64_t frame_id, int32_t timeout_ms)
+{
+    isocast_status st;
+    struct timespec until;
+    if (!r) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "renderer is NULL");
+    if (pthread_equal(pthread_self(), r->coordinator))
+        return isocast__fail(ISOCAST_ERR_INVALID_OPERATION, "wait from a frame callback would deadlock");
+    if (timeout_ms >= 0) {
+        clock_gettime(CLOCK_REALTIME, &until);
+        until.tv_sec += timeout_ms / 1000;
+        until.tv_nsec += (long)(timeout_ms % 1000) * 1000000L;
+        if (until.tv_nsec >= 1000000000L) { until.tv_sec++; until.tv_nsec -= 1000000000L; }
+    }
+    pthread_mutex_lock(&r->lock);
+    if (frame_id == 0 || frame_id > r->next_id) {
+        pthread_mutex_unlock(&r->lock);
+        return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "frame %llu was never started",
+                             (unsigned long long)frame_id);
+    }
+    while (r->last_done_id < frame_id) {
+        int e = timeout_ms < 0 ? pthread_cond_wait(&r->done, &r->lock)
+                               : pthread_cond_timedwait(&r->done, &r->lock, &until);
+        if (e == ETIMEDOUT && r->last_done_id < frame_id) {
+            pthread_mutex_unlock(&r->lock);
+            return isocast__fail(ISOCAST_ERR_TIMEOUT, "frame %llu is still running",
+                                 (unsigned long long)frame_id);
+        }
+    }
+    st = frame_id == r->last_done_id ? r->last_status : ISOCAST_OK;
+    pthread_mutex_unlock(&r->lock);
+    if (st == ISOCAST_ERR_CANCELLED)
+        return isocast__fail(st, "frame %llu was cancelled", (unsigned long long)frame_id);
+    if (st != ISOCAST_OK) return isocast__fail(st, "frame %llu failed: %s", (unsigned long long)frame_id,
+                                               isocast_status_name(st));
+    return ISOCAST_OK;
+}
+
+isocast_status isocast_renderer_cancel(isocast_renderer *r, uint64_t frame_id)
+{
+    if (!r) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "renderer is NULL");
+    pthread_mutex_lock(&r->lock);
+    if (r->state == STATE_RUNNING && r->current_id == frame_id)
+        __atomic_store_n(&r->cancel, 1, __ATOMIC_RELAXED);
+    pthread_mutex_unlock(&r->lock);
+    return ISOCAST_OK;
+}
+
+isocast_status isocast_renderer_render_sync(isocast_renderer *r, isocast_frame_fn fn, void *user_data)
+{
+    uint64_t id;
+    isocast_status st = isocast_renderer_render(r, fn, user_data, &id);
+    if (st != ISOCAST_OK) return st;
+    return isocast_renderer_wait(r, id, -1);
+}
+
+/* ------------------------------------------------------------------ output --- */
+
+/* Locks r and checks that a finished frame holds the channel. */
+static isocast_status lock_output(isocast_renderer *r, int channel_bit)
+{
+    if (!r) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "renderer is NULL");
+    pthread_mutex_lock(&r->lock);
+    if (r->state == STATE_RUNNING || !r->fb_valid) {
+        pthread_mutex_unlock(&r->lock);
+        return isocast__fail(ISOCAST_ERR_INVALID_OPERATION, r->state == STATE_RUNNING
+                                 ? "a frame is in flight" : "no finished frame to read");
+    }
+    if (channel_bit && !(r->fb.channels & channel_bit)) {
+        pthread_mutex_unlock(&r->lock);
+        return isocast__fail(ISOCAST_ERR_INVALID_OPERATION,
+                             "the channel was not rendered: add it to ISOCAST_PARAM_CHANNELS");
+    }
+    return ISOCAST_OK;
+}
+
+isocast_status isocast_renderer_read_channel(isocast_renderer *r, isocast_channel channel, void *dst,
+                                             size_t dst_size)
+{
+    size_t px = isocast_channel_pixel_size(channel), need;
+    const void *src = NULL;
+    isocast_status st;
+    if (!px) return isocast__fail(ISOCAST_ERR_UNSUPPORTED, "channel %d is unknown", (int)channel);
+    if (!dst) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "dst is NULL");
+    if ((st = lock_output(r, ISOCAST_CHANNEL_BIT(channel))) != ISOCAST_OK) return st;
+    need = (size_t)r->fb.width * r->fb.height * px;
+    if (dst_size < need) {
+        pthread_mutex_unlock(&r->lock);
+        return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "dst_size %zu < %zu bytes", dst_size, need);
+    }
+    switch (channel) {
+    case ISOCAST_CHANNEL_COLOR:  src = r->fb.rgba; break;
+    case ISOCAST_CHANNEL_DEPTH:  src = r->fb.depth; break;
+    case ISOCAST_CHANNEL_NORMAL: src = r->fb.normal; break;
+    case ISOCAST_CHANNEL_CELL:   src = r->fb.cell; break;
+    }
+    memcpy(dst, src, need);
+    pthread_mutex_unlock(&r->lock);
+    return ISOCAST_OK;
+}
+
+isocast_status isocast_renderer_write_png(isocast_renderer *r, const char *path)
+{
+    isocast_status st;
+    if (!path) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "path is NULL");
+    if ((st = lock_output(r, ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_COLOR))) != ISOCAST_OK) return st;
+    st = isocast__png_write_rgba8(path, r->fb.width, r->fb.height, r->fb.rgba);
+    pthread_mutex_unlock(&r->lock);
+    return st;
+}
+
+isocast_status isocast_renderer_write_depth_png(isocast_renderer *r, const char *path)
+{
+    isocast_status st;
+    uint16_t *gray;
+    size_t i, n;
+    float lo = INFINITY, hi = -INFINITY;
+    if (!path) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "path is NULL");
+    if ((st = lock_output(r, ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_DEPTH))) != ISOCAST_OK) return st;
+    n = (size_t)r->fb.width * r->fb.height;
+    gray = (uint16_t *)malloc(n * sizeof *gray + 1);
+    if (!gray) {
+        pthread_mutex_unlock(&r->lock);
+        return isocast__fail(ISOCAST_ERR_OUT_OF_MEMORY, "depth image");
+    }
+    for (i = 0; i < n; i++) {
+        float d = r->fb.depth[i];
+        if (d == INFINITY) continue;
+        if (d < lo) lo = d;
+        if (d > hi) hi = d;
+    }
+    /* Near hits bright, far hits dark, no hit black. */
+    for (i = 0; i < n; i++) {
+        float d = r->fb.depth[i];
+        if (d == INFINITY) { gray[i] = 0; continue; }
+        gray[i] = hi > lo ? (uint16_t)(65535.0 - 65534.0 * (double)(d - lo) / (double)(hi - lo)) : 65535;
+    }
+    st = isocast__png_write_gray16(path, r->fb.width, r->fb.height, gray);
+    pthread_mutex_unlock(&r->lock);
+    free(gray);
+    return st;
+}
+
+isocast_status isocast_renderer_get_stats(isocast_renderer *r, isocast_frame_stats *out)
+{
+    isocast_status st = lock_output(r, 0);
+    if (st != ISOCAST_OK) return st;
+    st = isocast__write_versioned(out, &r->stats, sizeof r->stats, offsetof(isocast_frame_stats, rays_cast),
+                                  "frame stats");
+    pthread_mutex_unlock(&r->lock);
+    return st;
+}
+
+isocast_status isocast_renderer_get_thread_stats(isocast_renderer *r, uint32_t thread, isocast_thread_stats *out)
+{
+    isocast_thread_stats ts;
+    isocast_status st = lock_output(r, 0);
+    if (st != ISOCAST_OK) return st;
+    if (thread >= r->stats.num_threads) {
+        pthread_mutex_unlock(&r->lock);
+        return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "thread %u of %u", thread, r->stats.num_threads);
+    }
+    memset(&ts, 0, sizeof ts);
+    ts.size = sizeof ts;
+    ts.rays_cast = r->slots[thread].count.rays;
+    ts.traversal_steps = r->slots[thread].count.steps;
+    ts.cells_tested = r->slots[thread].count.cells;
+    ts.hits = r->slots[thread].count.hits;
+    ts.tasks = r->slots[thread].tasks;
+    ts.time_phase2_ms = r->slots[thread].phase2_ms;
+    st = isocast__write_versioned(out, &ts, sizeof ts, offsetof(isocast_thread_stats, rays_cast), "thread stats");
+    pthread_mutex_unlock(&r->lock);
+    return st;
+}

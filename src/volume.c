@@ -88,8 +88,9 @@ isocast_status isocast__volume_alloc(isocast_volume **out, const uint32_t dims[3
     v->owned_bytes = (size_t)(nbricks * ISOCAST__BRICK_SAMPLES * elem);
     v->owned = calloc(1, v->owned_bytes);
     if (!v->owned) {
+        size_t want = v->owned_bytes;
         free(v);
-        return isocast__fail(ISOCAST_ERR_OUT_OF_MEMORY, "%zu bytes of samples", v->owned_bytes);
+        return isocast__fail(ISOCAST_ERR_OUT_OF_MEMORY, "%zu bytes of samples", want);
     }
     v->samples.base = (const unsigned char *)v->owned;
     v->samples.layout = ISOCAST__LAYOUT_BRICKED;

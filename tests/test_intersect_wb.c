@@ -1,0 +1,190 @@
+/* test_intersect_wb.c - the traversal and the cell solver against closed forms
+ * (white box: traces single rays in double precision). */
+#include "testutil.h"
+#include "isocast_internal.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct { double x0, y0, z0; } tri_params;
+
+static double trilinear_field(double x, double y, double z, void *ud)
+{
+    const tri_params *p = (const tri_params *)ud;
+    return (x - p->x0) * (y - p->y0) * (z - p->z0);
+}
+
+static double plane_x(double x, double y, double z, void *ud) { (void)y; (void)z; (void)ud; return x; }
+
+typedef struct { isocast_index *x; isocast__counters count; isocast__trace_ctx ctx; } tracer;
+
+static void tracer_init(tracer *t, isocast_volume *v, uint32_t block, double iso, int steps)
+{
+    isocast_index_desc d = ISOCAST_INDEX_DESC_INIT;
+    d.block_size = block;
+    assert_ok(isocast_index_build(&t->x, v, &d));
+    memset(&t->count, 0, sizeof t->count);
+    t->ctx.index = t->x;
+    t->ctx.iso = iso;
+    t->ctx.codes = isocast__iso_to_codes(t->x, iso);
+    t->ctx.refine_steps = steps;
+    t->ctx.count = &t->count;
+}
+
+static int trace(tracer *t, const double o[3], const double d[3], double *t_hit)
+{
+    isocast__ray ray;
+    isocast__hit hit;
+    if (!isocast__ray_setup(&t->ctx, o, d, 0.0, INFINITY, &ray)) return 0;
+    if (!isocast__trace_standard(&t->ctx, &ray, &hit)) return 0;
+    *t_hit = hit.t;
+    return 1;
+}
+
+/* The first class change of the cubic prod(o_i + t d_i - x_i) - iso on [t0, t1],
+ * by splitting at the derivative's roots and bisecting in long double. */
+static int reference_root(const tri_params *p, double iso, const double o[3], const double d[3], double t0,
+                          double t1, double *out)
+{
+    long double a0 = o[0] - p->x0, a1 = o[1] - p->y0, a2 = o[2] - p->z0;
+    long double k3 = (long double)d[0] * d[1] * d[2];
+    long double k2 = a0 * d[1] * d[2] + d[0] * a1 * d[2] + d[0] * d[1] * a2;
+    long double k1 = a0 * a1 * d[2] + a0 * d[1] * a2 + d[0] * a1 * a2;
+    long double k0 = a0 * a1 * a2 - iso;
+    long double pts[4], A = 3 * k3, B = 2 * k2, C = k1, disc = B * B - 4 * A * C;
+    int n = 0, i, ref;
+#define G(t) (((k3 * (t) + k2) * (t) + k1) * (t) + k0)
+    pts[n++] = t0;
+    if (A != 0 && disc >= 0) {
+        long double r1 = (-B - sqrtl(disc)) / (2 * A), r2 = (-B + sqrtl(disc)) / (2 * A);
+        if (r1 > r2) { long double tmp = r1; r1 = r2; r2 = tmp; }
+        if (r1 > t0 && r1 < t1) pts[n++] = r1;
+        if (r2 > t0 && r2 < t1) pts[n++] = r2;
+    } else if (A == 0 && B != 0) {
+        long double r = -C / B;
+        if (r > t0 && r < t1) pts[n++] = r;
+    }
+    pts[n++] = t1;
+    ref = G((long double)t0) >= 0;
+    for (i = 1; i < n; i++) {
+        long double lo = pts[i - 1], hi = pts[i];
+        int k;
+        if ((G(hi) >= 0) == ref) continue;
+        for (k = 0; k < 200; k++) {
+            long double mid = 0.5L * (lo + hi);
+            if ((G(mid) >= 0) == ref) lo = mid; else hi = mid;
+        }
+        *out = (double)hi;
+        return 1;
+    }
+    return 0;
+#undef G
+}
+
+/* Entry into [0, n-1]^3 by the slab method. */
+static int domain(const double o[3], const double d[3], double hi, double *t0, double *t1)
+{
+    int a;
+    *t0 = 0.0; *t1 = INFINITY;
+    for (a = 0; a < 3; a++) {
+        double tn = (0.0 - o[a]) / d[a], tf = (hi - o[a]) / d[a];
+        if (tn > tf) { double tmp = tn; tn = tf; tf = tmp; }
+        if (tn > *t0) *t0 = tn;
+        if (tf < *t1) *t1 = tf;
+    }
+    return *t1 > *t0;
+}
+
+static void random_ray(uint64_t *seed, double n, double o[3], double d[3])
+{
+    double target[3], len = 0.0;
+    int a;
+    for (a = 0; a < 3; a++) {
+        double u = tu_uniform(seed), w = tu_uniform(seed);
+        target[a] = 0.5 + (n - 2.0) * u;
+        o[a] = -0.5 * n + 2.0 * n * w;
+    }
+    /* Push the origin outside the box along a random axis. */
+    o[(int)(tu_uniform(seed) * 3.0) % 3] = tu_uniform(seed) < 0.5 ? -5.0 : n + 4.0;
+    for (a = 0; a < 3; a++) { d[a] = target[a] - o[a]; len += d[a] * d[a]; }
+    len = sqrt(len);
+    for (a = 0; a < 3; a++) d[a] /= len;
+}
+
+/* f = (x-2.3)(y-1.7)(z-3.1) is its own trilinear interpolant: the hit must be the cubic's first root. */
+static void trilinear_field_matches_closed_form(void **state)
+{
+    tri_params p = {2.3, 1.7, 3.1};
+    isocast_volume *v = tu_volume_f64(8, 8, 8, trilinear_field, &p);
+    uint64_t seed = 1234;
+    const double iso = 0.5;
+    int b, i, hits = 0, conv, worse = 0, n_err = 0;
+    double max_err = 0.0;
+    (void)state;
+    for (conv = 1; conv >= 0; conv--)
+        for (b = 4; b <= 8; b += 4) {
+            tracer t;
+            tracer_init(&t, v, (uint32_t)b, iso, conv ? 0 : 2);
+            for (i = 0; i < 3000; i++) {
+                double o[3], d[3], t0, t1, ref = 0.0, got = 0.0;
+                int has_ref, has;
+                random_ray(&seed, 8.0, o, d);
+                has_ref = domain(o, d, 7.0, &t0, &t1) && reference_root(&p, iso, o, d, t0, t1, &ref);
+                has = trace(&t, o, d, &got);
+                assert_int_equal(has, has_ref);
+                if (!has) continue;
+                hits++;
+                if (!conv) {                 /* two regula falsi steps: approximate */
+                    double err = fabs(got - ref);
+                    n_err++;
+                    if (err > 1e-2) worse++;
+                    if (err > max_err) max_err = err;
+                    continue;
+                }
+                if (fabs(got - ref) > 1e-6)
+                    fail_msg("ray %d: t = %.17g, reference %.17g (conv %d, block %d) o=(%.17g,%.17g,%.17g) d=(%.17g,%.17g,%.17g)", i, got, ref, conv, b, o[0],o[1],o[2],d[0],d[1],d[2]);
+            }
+            isocast_index_release(t.x);
+        }
+    assert_true(hits > 1000);
+    /* Marmitt with two steps on this strongly curved field: about 10% of hits
+     * are more than 1e-2 voxel off, none beyond 0.15 (the study's worst case). */
+    print_message("balanced: %d of %d hits off by more than 1e-2, max %.3g\n", worse, n_err, max_err);
+    assert_true(worse * 100 < n_err * 15);
+    assert_true(max_err < 0.15);
+    isocast_volume_release(v);
+}
+
+/* f = x: a flat plane; starting inside (f >= iso at entry) the hit is the exit from the solid. */
+static void plane_and_start_class(void **state)
+{
+    isocast_volume *v = tu_volume_f32(8, 3, 3, plane_x, NULL);
+    tracer t;
+    double o1[3] = {-2.0, 1.5, 0.5}, d1[3] = {1.0, 0.0, 0.0};
+    double o2[3] = {10.0, 1.0, 1.0}, d2[3] = {-1.0, 0.0, 0.0};
+    double o3[3] = {-2.0, 1.5, 0.5}, d3[3] = {1.0, 0.0, -0.0};
+    double got = 0.0;
+    (void)state;
+    tracer_init(&t, v, 4, 3.0, 0);
+    assert_true(trace(&t, o1, d1, &got));
+    assert_true(got == 5.0);                     /* iso on the lattice: exactly at x = 3 */
+    assert_true(trace(&t, o2, d2, &got));
+    assert_true(got == 7.0);                     /* enters at x = 7 inside, leaves the solid at x = 3 */
+    assert_true(trace(&t, o3, d3, &got));
+    assert_true(got == 5.0);                     /* -0.0 direction component */
+    isocast_index_release(t.x);
+    t.ctx.iso = 100.0;                           /* outside the data range: nothing */
+    tracer_init(&t, v, 4, 100.0, 0);
+    assert_false(trace(&t, o1, d1, &got));
+    isocast_index_release(t.x);
+    isocast_volume_release(v);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(trilinear_field_matches_closed_form),
+        cmocka_unit_test(plane_and_start_class),
+    };
+    return cmocka_run_group_tests_name("intersect", tests, NULL, NULL);
+}
