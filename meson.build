@@ -25,6 +25,7 @@ isocast_sources = files(
   'src/status.c', 'src/volume.c', 'src/io_raw.c', 'src/io_nrrd.c', 'src/synth.c',
   'src/blocks.c', 'src/bono.c', 'src/index.c',
   'src/camera.c', 'src/intersect.c', 'src/traverse.c', 'src/shade.c',
+  'src/lists.c', 'src/schedule.c', 'src/cast.c',
   'src/pool.c', 'src/framebuffer.c', 'src/png.c', 'src/renderer.c')
 isocast_map = meson.current_source_dir() / 'src' / 'isocast.map'
 isocast_deps = [threads_dep, png_dep, zlib_dep, m_dep]

@@ -320,6 +320,76 @@ int isocast__trace_block(const isocast__trace_ctx *ctx, const isocast__ray *ray,
 /* The standard method: BONO tree, block octrees, cells, front to back. */
 int isocast__trace_standard(const isocast__trace_ctx *ctx, const isocast__ray *ray, isocast__hit *hit);
 
+/* Slab interval of the index-space box [lo, hi] (cells) within [ray->t0, ray->t1];
+ * the same plane formula as the subdivision, so the result is bit-identical. */
+int isocast__ray_box(const isocast__ray *ray, const uint32_t lo[3], const uint32_t hi[3], double *ta, double *tb);
+/* A half-size child (octant oct) of a block: a 4^3 node (B = 8) or a 2^3 leaf (B = 4). */
+int isocast__trace_sub(const isocast__trace_ctx *ctx, const isocast__ray *ray, uint64_t id, int oct,
+                       double t0, double t1, isocast__hit *hit);
+/* The standard traversal restricted to [t_start, ray->t1]: how a full list resumes. */
+int isocast__trace_from(const isocast__trace_ctx *ctx, const isocast__ray *ray, double t_start, isocast__hit *hit);
+/* Box of a block, or of its half-size child oct (oct < 0: the whole block), clipped to the cells. */
+void isocast__entry_box(const isocast_index *x, uint64_t id, int oct, uint32_t lo[3], uint32_t hi[3]);
+
+/* ---- lists.c: Phase I of the hybrid method ----------------------------------------
+ * One list of at most k entries per packet of P x P pixels, front to back.  An
+ * entry is (block id << 4) | sub: sub 0 is the whole block, 1 + oct its
+ * half-size child oct (the adaptive block size).                              */
+#define ISOCAST__ENTRY(id, sub) ((uint32_t)((id) << 4) | (uint32_t)(sub))
+#define ISOCAST__MAX_ENTRY_BLOCKS (1u << 28)
+
+typedef struct isocast__lists {
+    uint32_t  packet, pw, ph, k;
+    uint16_t *count;              /* per packet */
+    uint32_t *entries;            /* per packet, k slots */
+    uint32_t *resume;             /* block at which the list became full */
+    size_t    capacity;           /* packets * k allocated */
+    size_t    packets_capacity;
+} isocast__lists;
+
+typedef struct isocast__phase1 {
+    const isocast_index   *index;
+    const isocast__camera *cam;
+    isocast__iso_codes     codes;
+    isocast__lists        *lists;
+    uint32_t row0, row1;          /* this thread's packet rows [row0, row1) */
+    int      half_blocks;         /* adaptive: list the half-size children */
+    /* camera in index space: image coordinates are affine in the box corners */
+    double   F[3], R[3], U[3], f0, r0, u0;
+    double   eye_idx[3];
+    uint64_t nodes_visited, blocks_projected;
+} isocast__phase1;
+
+isocast_status isocast__lists_reserve(isocast__lists *l, uint32_t width, uint32_t height, uint32_t packet, uint32_t k);
+void isocast__lists_free(isocast__lists *l);
+/* Clears the lists of rows [row0, row1) and builds them. */
+void isocast__phase1_setup(isocast__phase1 *p, const isocast_index *x, const isocast__camera *cam,
+                           isocast__iso_codes codes, isocast__lists *lists, int half_blocks);
+void isocast__phase1_run(isocast__phase1 *p, uint32_t row0, uint32_t row1);
+/* Pixels per projected block edge at the volume centre: drives the adaptive size. */
+double isocast__block_pixels(const isocast_index *x, const isocast__camera *cam);
+
+/* ---- cast.c: Phase II of the hybrid method ------------------------------------------ */
+typedef struct isocast__hybrid_counters {
+    uint64_t miss_after_partial, miss_after_full, resumed;
+} isocast__hybrid_counters;
+
+int isocast__cast_list(const isocast__trace_ctx *ctx, const isocast__ray *ray, const uint32_t *entries,
+                       uint32_t n, int full, isocast__hit *hit, isocast__hybrid_counters *hc);
+
+/* ---- schedule.c: Z-ordered tiles and the paper's W/2, W/4, ... groups ---------------- */
+typedef struct isocast__schedule {
+    uint32_t  tiles_x, tiles_y, n, curve;
+    uint32_t *order;              /* tile indices along the curve */
+    uint32_t *weight;             /* per tile index */
+    uint32_t *group_end;          /* group g covers order[group_end[g-1] .. group_end[g]) */
+    uint32_t  ngroups;
+} isocast__schedule;
+
+isocast_status isocast__schedule_tiles(isocast__schedule *s, uint32_t tiles_x, uint32_t tiles_y, uint32_t curve);
+isocast_status isocast__schedule_groups(isocast__schedule *s, uint32_t p);
+void isocast__schedule_free(isocast__schedule *s);
+
 /* ---- shade.c ------------------------------------------------------------------------- */
 typedef struct isocast__shade_params {
     int    normal_method;

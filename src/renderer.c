@@ -23,14 +23,16 @@ typedef struct settings {
     double  eye[3], target[3], up[3], fovy, ortho_height;
     int32_t projection, normal_method;
     double  surface[3], background[3], ambient;
+    int32_t k, packet, adaptive, curve;
 } settings;
 
 enum { STATE_IDLE = 0, STATE_RUNNING = 1, STATE_DELIVERING = 2 };
 
 typedef struct thread_slot {
     isocast__counters count;
-    uint64_t tasks;
-    double   phase2_ms;
+    isocast__hybrid_counters hybrid;
+    uint64_t tasks, nodes_visited, blocks_projected;
+    double   phase1_ms, phase2_ms;
     char     pad[64];               /* keep the slots of two threads off one cache line */
 } thread_slot;
 
@@ -61,8 +63,14 @@ struct isocast_renderer {
     uint32_t          tiles_x, tiles_y, tiles_total;
     uint32_t          next_tile, tiles_done;   /* atomic */
     uint32_t          last_progress_tiles;
+    uint32_t          tile;         /* this frame's tile edge */
     uint8_t           background8[4];
     isocast__shade_params shade;
+    /* the hybrid method */
+    isocast__lists    lists;
+    isocast__schedule sched;
+    int               half_blocks;
+    uint32_t          next_group;   /* atomic */
 };
 
 /* ---------------------------------------------------------------- defaults --- */
@@ -76,7 +84,11 @@ static void default_settings(settings *s, const isocast_index *x)
     s->width = s->height = 512;
     s->mode = ISOCAST_MODE_STANDARD;
     s->channels = ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_COLOR) | ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_DEPTH);
-    s->tile = 16;
+    s->tile = 0;
+    s->k = 16;
+    s->packet = 2;
+    s->adaptive = 1;
+    s->curve = ISOCAST_CURVE_MORTON;
     s->fovy = 30.0;
     s->ortho_height = 1.0;
     s->projection = ISOCAST_PROJECTION_PERSPECTIVE;
@@ -147,32 +159,59 @@ static void shade_pixel(isocast_renderer *r, size_t i, const isocast__hit *hit, 
     }
 }
 
-static void render_tile(isocast_renderer *r, const isocast__trace_ctx *ctx, uint32_t tile)
+/* The pixel rectangle of tile `tile` (row-major tile index). */
+static void tile_rect(const isocast_renderer *r, uint32_t tile, uint32_t *x0, uint32_t *y0, uint32_t *x1,
+                      uint32_t *y1)
 {
-    const settings *s = &r->frame;
-    uint32_t T = (uint32_t)s->tile, x0 = (tile % r->tiles_x) * T, y0 = (tile / r->tiles_x) * T;
-    uint32_t x1 = x0 + T < (uint32_t)s->width ? x0 + T : (uint32_t)s->width;
-    uint32_t y1 = y0 + T < (uint32_t)s->height ? y0 + T : (uint32_t)s->height;
+    uint32_t T = r->tile, W = (uint32_t)r->frame.width, H = (uint32_t)r->frame.height;
+    *x0 = (tile % r->tiles_x) * T;
+    *y0 = (tile / r->tiles_x) * T;
+    *x1 = *x0 + T < W ? *x0 + T : W;
+    *y1 = *y0 + T < H ? *y0 + T : H;
+}
+
+/* One primary ray: the standard traversal, or the packet's list in hybrid mode. */
+static void render_pixel(isocast_renderer *r, const isocast__trace_ctx *ctx, thread_slot *slot,
+                         uint32_t px, uint32_t py)
+{
+    size_t i = (size_t)py * (uint32_t)r->frame.width + px;
     int need_normal = (r->fb.rgba != NULL) || (r->fb.normal != NULL);
-    uint32_t px, py;
+    const uint32_t *entries = NULL;
+    uint32_t n = 0;
+    double org[3], dir[3];
+    isocast__ray ray;
+    isocast__hit hit;
+    int found;
+    if (r->frame.mode == ISOCAST_MODE_HYBRID) {
+        const isocast__lists *l = &r->lists;
+        size_t pk = (size_t)(py / l->packet) * l->pw + px / l->packet;
+        n = l->count[pk];
+        if (n == 0) { isocast__fb_clear_pixel(&r->fb, i, r->background8); return; }   /* no ray at all */
+        entries = l->entries + pk * l->k;
+    }
+    isocast__camera_ray(&r->cam, px, py, org, dir);
+    if (!isocast__ray_setup(ctx, org, dir, 0.0, INFINITY, &ray)) {
+        isocast__fb_clear_pixel(&r->fb, i, r->background8);
+        return;
+    }
+    ctx->count->rays++;
+    found = entries ? isocast__cast_list(ctx, &ray, entries, n, n == r->lists.k, &hit, &slot->hybrid)
+                    : isocast__trace_standard(ctx, &ray, &hit);
+    if (found) {
+        ctx->count->hits++;
+        shade_pixel(r, i, &hit, dir, need_normal);
+    } else {
+        ctx->count->misses++;
+        isocast__fb_clear_pixel(&r->fb, i, r->background8);
+    }
+}
+
+static void render_tile(isocast_renderer *r, const isocast__trace_ctx *ctx, thread_slot *slot, uint32_t tile)
+{
+    uint32_t x0, y0, x1, y1, px, py;
+    tile_rect(r, tile, &x0, &y0, &x1, &y1);
     for (py = y0; py < y1; py++)
-        for (px = x0; px < x1; px++) {
-            size_t i = (size_t)py * (uint32_t)s->width + px;
-            double org[3], dir[3];
-            isocast__ray ray;
-            isocast__hit hit;
-            isocast__camera_ray(&r->cam, px, py, org, dir);
-            if (isocast__ray_setup(ctx, org, dir, 0.0, INFINITY, &ray)) {
-                ctx->count->rays++;
-                if (isocast__trace_standard(ctx, &ray, &hit)) {
-                    ctx->count->hits++;
-                    shade_pixel(r, i, &hit, dir, need_normal);
-                    continue;
-                }
-                ctx->count->misses++;
-            }
-            isocast__fb_clear_pixel(&r->fb, i, r->background8);
-        }
+        for (px = x0; px < x1; px++) render_pixel(r, ctx, slot, px, py);
 }
 
 /* Progress from worker 0 (the coordinator), throttled to about 1/32 steps. */
@@ -184,25 +223,68 @@ static void maybe_progress(isocast_renderer *r)
     emit(r, ISOCAST_FRAME_PROGRESS, ISOCAST_OK);
 }
 
+static void trace_ctx_init(const isocast_renderer *r, isocast__trace_ctx *ctx, thread_slot *slot)
+{
+    ctx->index = r->index;
+    ctx->iso = r->frame.iso;
+    ctx->codes = isocast__iso_to_codes(r->index, r->frame.iso);
+    ctx->refine_steps = 2;
+    ctx->count = &slot->count;
+}
+
+static int cancelled(const isocast_renderer *r) { return __atomic_load_n(&r->cancel, __ATOMIC_RELAXED); }
+
+/* The standard method's scheduler: one tile at a time through an atomic counter. */
 static void tiles_job(void *p, uint32_t thread)
 {
     isocast_renderer *r = (isocast_renderer *)p;
     thread_slot *slot = &r->slots[thread];
     isocast__trace_ctx ctx;
     double t0 = isocast__now_ms();
-    ctx.index = r->index;
-    ctx.iso = r->frame.iso;
-    ctx.codes = isocast__iso_to_codes(r->index, r->frame.iso);
-    ctx.refine_steps = 2;
-    ctx.count = &slot->count;
-    for (;;) {
-        uint32_t tile;
-        if (__atomic_load_n(&r->cancel, __ATOMIC_RELAXED)) break;
-        tile = __atomic_fetch_add(&r->next_tile, 1u, __ATOMIC_RELAXED);
+    trace_ctx_init(r, &ctx, slot);
+    while (!cancelled(r)) {
+        uint32_t tile = __atomic_fetch_add(&r->next_tile, 1u, __ATOMIC_RELAXED);
         if (tile >= r->tiles_total) break;
-        render_tile(r, &ctx, tile);
+        render_tile(r, &ctx, slot, tile);
         slot->tasks++;
         __atomic_fetch_add(&r->tiles_done, 1u, __ATOMIC_RELEASE);
+        if (thread == 0) maybe_progress(r);
+    }
+    slot->phase2_ms = isocast__now_ms() - t0;
+}
+
+/* Hybrid Phase I: thread i builds the lists of its own band of packet rows. */
+static void phase1_job(void *p, uint32_t thread)
+{
+    isocast_renderer *r = (isocast_renderer *)p;
+    thread_slot *slot = &r->slots[thread];
+    uint32_t threads = isocast__pool_size(r->pool), ph = r->lists.ph;
+    uint32_t row0 = (uint32_t)((uint64_t)ph * thread / threads), row1 = (uint32_t)((uint64_t)ph * (thread + 1) / threads);
+    isocast__phase1 p1;
+    double t0 = isocast__now_ms();
+    isocast__phase1_setup(&p1, r->index, &r->cam, isocast__iso_to_codes(r->index, r->frame.iso), &r->lists,
+                          r->half_blocks);
+    isocast__phase1_run(&p1, row0, row1);
+    slot->nodes_visited = p1.nodes_visited;
+    slot->blocks_projected = p1.blocks_projected;
+    slot->phase1_ms = isocast__now_ms() - t0;
+}
+
+/* Hybrid Phase II: groups of Z-ordered tiles taken through one atomic counter. */
+static void groups_job(void *p, uint32_t thread)
+{
+    isocast_renderer *r = (isocast_renderer *)p;
+    thread_slot *slot = &r->slots[thread];
+    const isocast__schedule *s = &r->sched;
+    isocast__trace_ctx ctx;
+    double t0 = isocast__now_ms();
+    trace_ctx_init(r, &ctx, slot);
+    while (!cancelled(r)) {
+        uint32_t g = __atomic_fetch_add(&r->next_group, 1u, __ATOMIC_RELAXED), i;
+        if (g >= s->ngroups) break;
+        for (i = g ? s->group_end[g - 1] : 0; i < s->group_end[g]; i++) render_tile(r, &ctx, slot, s->order[i]);
+        slot->tasks++;
+        __atomic_fetch_add(&r->tiles_done, s->group_end[g] - (g ? s->group_end[g - 1] : 0), __ATOMIC_RELEASE);
         if (thread == 0) maybe_progress(r);
     }
     slot->phase2_ms = isocast__now_ms() - t0;
@@ -236,18 +318,50 @@ static isocast_status prepare_frame(isocast_renderer *r)
         r->background8[i] = (uint8_t)(s->background[i] * 255.0 + 0.5);
     }
     r->background8[3] = 0;
-    r->tiles_x = ((uint32_t)s->width + (uint32_t)s->tile - 1u) / (uint32_t)s->tile;
-    r->tiles_y = ((uint32_t)s->height + (uint32_t)s->tile - 1u) / (uint32_t)s->tile;
+    r->tile = s->tile ? (uint32_t)s->tile : (s->mode == ISOCAST_MODE_HYBRID ? 8u : 16u);
+    r->tiles_x = ((uint32_t)s->width + r->tile - 1u) / r->tile;
+    r->tiles_y = ((uint32_t)s->height + r->tile - 1u) / r->tile;
     r->tiles_total = r->tiles_x * r->tiles_y;
-    r->next_tile = r->tiles_done = r->last_progress_tiles = 0;
+    r->next_tile = r->tiles_done = r->last_progress_tiles = r->next_group = 0;
+    if (s->mode == ISOCAST_MODE_HYBRID) {
+        if (r->index->num_blocks >= ISOCAST__MAX_ENTRY_BLOCKS)
+            return isocast__fail(ISOCAST_ERR_UNSUPPORTED, "hybrid mode supports up to 2^28 blocks");
+        st = isocast__lists_reserve(&r->lists, (uint32_t)s->width, (uint32_t)s->height, (uint32_t)s->packet,
+                                    (uint32_t)s->k);
+        if (st == ISOCAST_OK) st = isocast__schedule_tiles(&r->sched, r->tiles_x, r->tiles_y, (uint32_t)s->curve);
+        if (st != ISOCAST_OK) return st;
+        /* Adaptive block size: list half-size blocks once a block edge spans more
+         * than 16 pixels (the paper: 8^3 blocks at ~6 px far, 4^3 at ~12 px close). */
+        r->half_blocks = s->adaptive && isocast__block_pixels(r->index, &r->cam) > 16.0;
+    }
     return ISOCAST_OK;
+}
+
+/* Tile weights (non-empty lists per tile) and list statistics, then the groups. */
+static void schedule_hybrid(isocast_renderer *r, uint32_t threads)
+{
+    const isocast__lists *l = &r->lists;
+    isocast__schedule *s = &r->sched;
+    uint32_t per = r->tile / l->packet ? r->tile / l->packet : 1, t;
+    for (t = 0; t < s->n; t++) {
+        uint32_t c0 = (t % r->tiles_x) * per, r0 = (t / r->tiles_x) * per, x, y, w = 0;
+        for (y = r0; y < r0 + per && y < l->ph; y++)
+            for (x = c0; x < c0 + per && x < l->pw; x++) {
+                uint16_t n = l->count[(size_t)y * l->pw + x];
+                w += n > 0;
+                if (n == 0) r->stats.lists_empty++;
+                else if (n == l->k) r->stats.lists_full++;
+                else r->stats.lists_partial++;
+            }
+        s->weight[t] = w;
+    }
+    isocast__schedule_groups(s, threads);
 }
 
 static void collect_stats(isocast_renderer *r, uint32_t threads)
 {
     isocast_frame_stats *fs = &r->stats;
     uint32_t i;
-    memset(fs, 0, sizeof *fs);
     fs->size = sizeof *fs;
     fs->frame_id = r->current_id;
     fs->width = (uint32_t)r->frame.width;
@@ -261,7 +375,11 @@ static void collect_stats(isocast_renderer *r, uint32_t threads)
         fs->cells_tested += t->count.cells;
         fs->hits += t->count.hits;
         fs->misses += t->count.misses;
-        if (t->phase2_ms > fs->time_phase2_ms) fs->time_phase2_ms = t->phase2_ms;
+        fs->bono_nodes_visited += t->nodes_visited;
+        fs->blocks_projected += t->blocks_projected;
+        fs->miss_after_partial += t->hybrid.miss_after_partial;
+        fs->miss_after_full += t->hybrid.miss_after_full;
+        fs->resumed += t->hybrid.resumed;
     }
 }
 
@@ -269,11 +387,25 @@ static void run_frame(isocast_renderer *r)
 {
     isocast_status st = prepare_frame(r);
     uint32_t threads = r->pool ? isocast__pool_size(r->pool) : 0;
+    memset(&r->stats, 0, sizeof r->stats);
     if (st == ISOCAST_OK) {
-        isocast__pool_run(r->pool, tiles_job, r);
-        if (__atomic_load_n(&r->cancel, __ATOMIC_RELAXED))
-            st = isocast__fail(ISOCAST_ERR_CANCELLED, "frame %llu was cancelled",
-                               (unsigned long long)r->current_id);
+        if (r->frame.mode == ISOCAST_MODE_HYBRID) {
+            double t0 = isocast__now_ms(), t1, t2;
+            isocast__pool_run(r->pool, phase1_job, r);
+            t1 = isocast__now_ms();
+            schedule_hybrid(r, threads);
+            t2 = isocast__now_ms();
+            isocast__pool_run(r->pool, groups_job, r);
+            r->stats.time_phase1_ms = t1 - t0;
+            r->stats.time_schedule_ms = t2 - t1;
+            r->stats.time_phase2_ms = isocast__now_ms() - t2;
+        } else {
+            double t0 = isocast__now_ms();
+            isocast__pool_run(r->pool, tiles_job, r);
+            r->stats.time_phase2_ms = isocast__now_ms() - t0;
+        }
+        if (cancelled(r))
+            st = isocast__fail(ISOCAST_ERR_CANCELLED, "frame %llu was cancelled", (unsigned long long)r->current_id);
         collect_stats(r, threads);
         r->stats.time_total_ms = isocast__now_ms() - r->t_render;
     }
@@ -293,6 +425,8 @@ static void run_frame(isocast_renderer *r)
 static void renderer_free(isocast_renderer *r)
 {
     isocast__pool_destroy(r->pool);
+    isocast__lists_free(&r->lists);
+    isocast__schedule_free(&r->sched);
     isocast__fb_free(&r->fb);
     free(r->slots);
     pthread_cond_destroy(&r->done);
@@ -403,7 +537,7 @@ isocast_status isocast_renderer_set_int(isocast_renderer *r, isocast_param p, in
         else s->num_threads = value;
         break;
     case ISOCAST_PARAM_RENDER_MODE:
-        if (value != ISOCAST_MODE_STANDARD)
+        if (value != ISOCAST_MODE_STANDARD && value != ISOCAST_MODE_HYBRID)
             st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "render mode %d is unknown", value);
         else s->mode = value;
         break;
@@ -413,9 +547,29 @@ isocast_status isocast_renderer_set_int(isocast_renderer *r, isocast_param p, in
         else s->channels = value;
         break;
     case ISOCAST_PARAM_TILE_SIZE:
-        if (value != 8 && value != 16)
-            st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "tile size %d: use 8 or 16", value);
+        if (value != 0 && value != 8 && value != 16)
+            st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "tile size %d: use 0, 8 or 16", value);
         else s->tile = value;
+        break;
+    case ISOCAST_PARAM_HYBRID_K:
+        if (value < 1 || value > 1024)
+            st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "k %d: use 1..1024", value);
+        else s->k = value;
+        break;
+    case ISOCAST_PARAM_HYBRID_PACKET:
+        if (value != 1 && value != 2 && value != 4)
+            st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "packet %d: use 1, 2 or 4", value);
+        else s->packet = value;
+        break;
+    case ISOCAST_PARAM_HYBRID_ADAPTIVE:
+        if (value != 0 && value != 1)
+            st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "adaptive %d: use 0 or 1", value);
+        else s->adaptive = value;
+        break;
+    case ISOCAST_PARAM_TILE_CURVE:
+        if (value != ISOCAST_CURVE_MORTON && value != ISOCAST_CURVE_HILBERT)
+            st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "curve %d is unknown", value);
+        else s->curve = value;
         break;
     case ISOCAST_PARAM_CAMERA_PROJECTION:
         if (value != ISOCAST_PROJECTION_PERSPECTIVE && value != ISOCAST_PROJECTION_ORTHOGRAPHIC)
@@ -520,6 +674,10 @@ isocast_status isocast_renderer_get_int(isocast_renderer *r, isocast_param p, in
     case ISOCAST_PARAM_RENDER_MODE:       *out = s->mode; break;
     case ISOCAST_PARAM_CHANNELS:          *out = s->channels; break;
     case ISOCAST_PARAM_TILE_SIZE:         *out = s->tile; break;
+    case ISOCAST_PARAM_HYBRID_K:          *out = s->k; break;
+    case ISOCAST_PARAM_HYBRID_PACKET:     *out = s->packet; break;
+    case ISOCAST_PARAM_HYBRID_ADAPTIVE:   *out = s->adaptive; break;
+    case ISOCAST_PARAM_TILE_CURVE:        *out = s->curve; break;
     case ISOCAST_PARAM_CAMERA_PROJECTION: *out = s->projection; break;
     case ISOCAST_PARAM_NORMAL_METHOD:     *out = s->normal_method; break;
     default: st = wrong_type(p, "int");
@@ -793,6 +951,8 @@ isocast_status isocast_renderer_get_thread_stats(isocast_renderer *r, uint32_t t
     ts.cells_tested = r->slots[thread].count.cells;
     ts.hits = r->slots[thread].count.hits;
     ts.tasks = r->slots[thread].tasks;
+    ts.blocks_projected = r->slots[thread].blocks_projected;
+    ts.time_phase1_ms = r->slots[thread].phase1_ms;
     ts.time_phase2_ms = r->slots[thread].phase2_ms;
     st = isocast__write_versioned(out, &ts, sizeof ts, offsetof(isocast_thread_stats, rays_cast), "thread stats");
     pthread_mutex_unlock(&r->lock);

@@ -294,3 +294,66 @@ int isocast__trace_standard(const isocast__trace_ctx *ctx, const isocast__ray *r
     if (!x->num_blocks || !isocast__range_hits(x->nodes[0].range, ctx->codes)) return 0;
     return trace_node(ctx, ray, 0, ray->t0, ray->t1, hit);
 }
+
+/* ---- pieces of the hybrid method ------------------------------------------------ */
+
+void isocast__entry_box(const isocast_index *x, uint64_t id, int oct, uint32_t lo[3], uint32_t hi[3])
+{
+    uint64_t rest = id;
+    uint32_t size = x->block, c[3];
+    int a;
+    c[0] = (uint32_t)(rest % x->nb[0]) * x->block; rest /= x->nb[0];
+    c[1] = (uint32_t)(rest % x->nb[1]) * x->block; rest /= x->nb[1];
+    c[2] = (uint32_t)rest * x->block;
+    if (oct >= 0) {
+        size /= 2;
+        for (a = 0; a < 3; a++) c[a] += size * (uint32_t)((oct >> a) & 1);
+    }
+    for (a = 0; a < 3; a++) {
+        lo[a] = c[a] < x->cells[a] ? c[a] : x->cells[a];
+        hi[a] = c[a] + size < x->cells[a] ? c[a] + size : x->cells[a];
+    }
+}
+
+int isocast__ray_box(const isocast__ray *ray, const uint32_t lo[3], const uint32_t hi[3], double *ta, double *tb)
+{
+    double t0 = ray->t0, t1 = ray->t1;
+    int a;
+    for (a = 0; a < 3; a++) {
+        double tn, tf;
+        if (ray->zero[a]) {
+            /* never crossed: the ray lies in cell cc[a] along this axis */
+            if (ray->cc[a] < (int32_t)lo[a] || ray->cc[a] >= (int32_t)hi[a]) return 0;
+            continue;
+        }
+        tn = ((double)lo[a] - ray->o[a]) * ray->inv[a];
+        tf = ((double)hi[a] - ray->o[a]) * ray->inv[a];
+        if (ray->d[a] < 0.0) { double t = tn; tn = tf; tf = t; }
+        if (tn > t0) t0 = tn;
+        if (tf < t1) t1 = tf;
+    }
+    *ta = t0;
+    *tb = t1;
+    return t1 > t0;
+}
+
+int isocast__trace_sub(const isocast__trace_ctx *ctx, const isocast__ray *ray, uint64_t id, int oct,
+                       double t0, double t1, isocast__hit *hit)
+{
+    const isocast_index *x = ctx->index;
+    const uint8_t *nib = x->block_nibbles + id * x->nodes_per_block;
+    isocast__iso_nibbles in = isocast__iso_to_nibbles(x->block_range[id], ctx->codes);
+    uint32_t lo[3], hi[3];
+    isocast__entry_box(x, id, oct, lo, hi);
+    if (x->block == 4) return trace_leaf(ctx, ray, lo, t0, t1, hit);
+    /* lo is the unclipped origin here: half-size children start inside the domain when listed */
+    return trace_quad(ctx, ray, lo, nib + 8 + 8 * oct, in, t0, t1, hit);
+}
+
+int isocast__trace_from(const isocast__trace_ctx *ctx, const isocast__ray *ray, double t_start, isocast__hit *hit)
+{
+    const isocast_index *x = ctx->index;
+    if (!x->num_blocks || !isocast__range_hits(x->nodes[0].range, ctx->codes)) return 0;
+    if (!(ray->t1 > t_start)) return 0;
+    return trace_node(ctx, ray, 0, t_start, ray->t1, hit);
+}

@@ -2,8 +2,8 @@
 # tests (suffix _wb) link the static copy of the sources.
 test_env = ['CMOCKA_MESSAGE_OUTPUT=TAP']
 
-black_box = ['volume', 'io', 'synth', 'render', 'api']
-white_box = ['index_wb', 'intersect_wb']
+black_box = ['volume', 'io', 'synth', 'render', 'hybrid', 'api']
+white_box = ['index_wb', 'intersect_wb', 'png_wb']
 
 foreach name : black_box
   if import('fs').exists('test_' + name + '.c')

@@ -301,7 +301,16 @@ typedef enum isocast_param {
     ISOCAST_PARAM_RENDER_MODE       = 5,  /* int, isocast_render_mode              */
     ISOCAST_PARAM_CHANNELS          = 6,  /* int, bitmask of isocast_channel_bit;
                                              default COLOR | DEPTH                 */
-    ISOCAST_PARAM_TILE_SIZE         = 7,  /* int, 8 or 16 (default 16)             */
+    ISOCAST_PARAM_TILE_SIZE         = 7,  /* int, 8 or 16; 0 = the mode's default
+                                             (16 standard, 8 hybrid)               */
+    ISOCAST_PARAM_HYBRID_K          = 8,  /* int, 1..1024: blocks per packet list,
+                                             default 16                            */
+    ISOCAST_PARAM_HYBRID_PACKET     = 9,  /* int, 1, 2 or 4: packet edge in pixels,
+                                             default 2                             */
+    ISOCAST_PARAM_HYBRID_ADAPTIVE   = 10, /* int, 0 off, 1 auto (default): list
+                                             half-size blocks in close views       */
+    ISOCAST_PARAM_TILE_CURVE        = 11, /* int, isocast_curve: order of the hybrid
+                                             Phase II tiles, default Z-order        */
 
     ISOCAST_PARAM_CAMERA_EYE        = 16, /* vec3, world                           */
     ISOCAST_PARAM_CAMERA_TARGET     = 17, /* vec3, world                           */
@@ -318,8 +327,14 @@ typedef enum isocast_param {
 } isocast_param;
 
 typedef enum isocast_render_mode {
-    ISOCAST_MODE_STANDARD = 1   /* one ray per pixel through the BONO and block octrees */
+    ISOCAST_MODE_STANDARD = 1,  /* one ray per pixel through the BONO and block octrees */
+    ISOCAST_MODE_HYBRID   = 2   /* Wang & JaJa: Phase I packet lists, Phase II casting */
 } isocast_render_mode;
+
+typedef enum isocast_curve {
+    ISOCAST_CURVE_MORTON  = 0,
+    ISOCAST_CURVE_HILBERT = 1
+} isocast_curve;
 
 typedef enum isocast_projection {
     ISOCAST_PROJECTION_PERSPECTIVE  = 1,

@@ -1,0 +1,227 @@
+/* test_hybrid.c - the hybrid mode returns the standard mode's hits, bit for bit,
+ * for every k, packet size, block size, projection and view. */
+#include "testutil.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define W 64
+#define H 48
+
+typedef struct image {
+    float    depth[W * H];
+    uint32_t cell[W * H];
+    uint8_t  rgba[W * H * 4];
+} image;
+
+typedef struct view {
+    int    ortho, inside;
+    double phi, theta, zoom;
+} view;
+
+static void set_vec(isocast_renderer *r, isocast_param p, double x, double y, double z)
+{
+    isocast_vec3f v;
+    v.x = (float)x; v.y = (float)y; v.z = (float)z;
+    assert_ok(isocast_renderer_set_vec3(r, p, v));
+}
+
+static void apply_view(isocast_renderer *r, const isocast_volume_info *vi, const view *v)
+{
+    double c[3], ext = 0.0;
+    int a;
+    for (a = 0; a < 3; a++) {
+        c[a] = 0.5 * (vi->dims[a] - 1);
+        if (vi->dims[a] - 1.0 > ext) ext = vi->dims[a] - 1.0;
+    }
+    assert_ok(isocast_renderer_set_orbit(r, (float)v->phi, (float)v->theta, (float)v->zoom));
+    if (v->inside) {
+        /* an eye inside the volume (and inside a block), looking across it */
+        const double deg = 3.14159265358979323846 / 180.0;
+        set_vec(r, ISOCAST_PARAM_CAMERA_EYE, c[0] * 0.7 + 0.31, c[1] * 1.2 + 0.17, c[2] * 0.9 + 0.43);
+        set_vec(r, ISOCAST_PARAM_CAMERA_TARGET, c[0] + ext * sin(v->phi * deg) * cos(v->theta * deg),
+                c[1] + ext * sin(v->phi * deg) * sin(v->theta * deg), c[2] + ext * cos(v->phi * deg));
+        assert_ok(isocast_renderer_set_float(r, ISOCAST_PARAM_CAMERA_FOVY, 70.0f));
+    }
+    if (v->ortho) {
+        assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_CAMERA_PROJECTION, ISOCAST_PROJECTION_ORTHOGRAPHIC));
+        assert_ok(isocast_renderer_set_float(r, ISOCAST_PARAM_CAMERA_ORTHO_HEIGHT, (float)(1.8 * ext / v->zoom)));
+    }
+}
+
+static void render(isocast_renderer *r, image *img, isocast_frame_stats *st)
+{
+    assert_ok(isocast_renderer_render_sync(r, NULL, NULL));
+    assert_ok(isocast_renderer_read_channel(r, ISOCAST_CHANNEL_DEPTH, img->depth, sizeof img->depth));
+    assert_ok(isocast_renderer_read_channel(r, ISOCAST_CHANNEL_CELL, img->cell, sizeof img->cell));
+    assert_ok(isocast_renderer_read_channel(r, ISOCAST_CHANNEL_COLOR, img->rgba, sizeof img->rgba));
+    if (st) assert_ok(isocast_renderer_get_stats(r, st));
+}
+
+static void assert_same(const image *a, const image *b, const char *what)
+{
+    int i;
+    for (i = 0; i < W * H; i++)
+        if (memcmp(&a->depth[i], &b->depth[i], sizeof(float)) || a->cell[i] != b->cell[i] ||
+            memcmp(a->rgba + 4 * i, b->rgba + 4 * i, 4))
+            fail_msg("%s: pixel (%d,%d): standard t=%.9g cell %u, hybrid t=%.9g cell %u", what, i % W, i / W,
+                     (double)a->depth[i], a->cell[i], (double)b->depth[i], b->cell[i]);
+}
+
+static isocast_renderer *renderer_for(isocast_index *x)
+{
+    isocast_renderer *r = NULL;
+    assert_ok(isocast_renderer_create(&r, x));
+    assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_IMAGE_WIDTH, W));
+    assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_IMAGE_HEIGHT, H));
+    assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_NUM_THREADS, 2));
+    assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_CHANNELS,
+                                       ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_COLOR) |
+                                       ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_DEPTH) |
+                                       ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_CELL)));
+    return r;
+}
+
+/* Compares the modes for one volume over the paper's six angles (Far and
+ * Close), orthographic views and cameras inside the volume, cycling through
+ * k and the packet sizes; returns the number of hits compared. */
+static uint64_t compare_volume(isocast_volume *v, uint32_t block, int full_sweep)
+{
+    static const int ks[] = {1, 2, 3, 8, 22, 64};
+    static const int packets[] = {1, 2, 4};
+    static const double phis[] = {15, 45, 75}, thetas[] = {22.5, 45};
+    isocast_index_desc d = ISOCAST_INDEX_DESC_INIT;
+    isocast_volume_info vi = ISOCAST_VOLUME_INFO_INIT;
+    isocast_index *x = NULL;
+    isocast_renderer *std_r, *hyb_r;
+    image *a = (image *)malloc(sizeof *a), *b = (image *)malloc(sizeof *b);
+    view views[32];
+    int nv = 0, i, j, combo = 0;
+    uint64_t hits = 0;
+    char what[160];
+    d.block_size = block;
+    assert_ok(isocast_volume_get_info(v, &vi));
+    assert_ok(isocast_index_build(&x, v, &d));
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 2; j++) {
+            view far = {0, 0, phis[i], thetas[j], 1.0}, close = {0, 0, phis[i], thetas[j], 4.0};
+            views[nv++] = far;
+            views[nv++] = close;
+        }
+    {
+        view o1 = {1, 0, 45, 22.5, 1.0}, o2 = {1, 0, 75, 45, 3.0}, o3 = {1, 0, 0, 0, 1.0};
+        view in1 = {0, 1, 60, 30, 1.0}, in2 = {0, 1, 100, 200, 1.0}, in3 = {1, 1, 30, 120, 1.0};
+        views[nv++] = o1; views[nv++] = o2; views[nv++] = o3;
+        views[nv++] = in1; views[nv++] = in2; views[nv++] = in3;
+    }
+    std_r = renderer_for(x);
+    hyb_r = renderer_for(x);
+    assert_ok(isocast_renderer_set_int(hyb_r, ISOCAST_PARAM_RENDER_MODE, ISOCAST_MODE_HYBRID));
+    for (i = 0; i < nv; i++) {
+        isocast_frame_stats st = ISOCAST_FRAME_STATS_INIT;
+        int kk, kmax = full_sweep ? 6 * 3 * 2 : 1;
+        apply_view(std_r, &vi, &views[i]);
+        render(std_r, a, &st);
+        hits += st.hits;
+        apply_view(hyb_r, &vi, &views[i]);
+        for (kk = 0; kk < kmax; kk++, combo++) {
+            int c = full_sweep ? kk : combo;
+            int k = ks[c % 6], pk = packets[(c / 6) % 3], adaptive = (c / 18) % 2;
+            assert_ok(isocast_renderer_set_int(hyb_r, ISOCAST_PARAM_HYBRID_K, k));
+            assert_ok(isocast_renderer_set_int(hyb_r, ISOCAST_PARAM_HYBRID_PACKET, pk));
+            assert_ok(isocast_renderer_set_int(hyb_r, ISOCAST_PARAM_HYBRID_ADAPTIVE, adaptive));
+            render(hyb_r, b, NULL);
+            snprintf(what, sizeof what, "dims %ux%ux%u block %u view %d (phi %g theta %g zoom %g ortho %d inside %d) k %d packet %d adaptive %d",
+                     vi.dims[0], vi.dims[1], vi.dims[2], block, i, views[i].phi, views[i].theta, views[i].zoom,
+                     views[i].ortho, views[i].inside, k, pk, adaptive);
+            assert_same(a, b, what);
+        }
+    }
+    isocast_renderer_release(std_r);
+    isocast_renderer_release(hyb_r);
+    isocast_index_release(x);
+    free(a);
+    free(b);
+    return hits;
+}
+
+static isocast_volume *generate(isocast_generator g, uint32_t nx, uint32_t ny, uint32_t nz)
+{
+    isocast_generator_desc d = ISOCAST_GENERATOR_DESC_INIT;
+    isocast_volume *v = NULL;
+    d.generator = g;
+    d.dims[0] = nx; d.dims[1] = ny; d.dims[2] = nz;
+    d.seed = 7;
+    assert_ok(isocast_volume_generate(&v, &d));
+    return v;
+}
+
+static void every_generator_matches(void **state)
+{
+    static const isocast_generator gens[] = {ISOCAST_GEN_MARSCHNER_LOBB, ISOCAST_GEN_SPHERE, ISOCAST_GEN_TORUS,
+                                             ISOCAST_GEN_NESTED_SPHERES, ISOCAST_GEN_TURBULENCE};
+    size_t g;
+    uint32_t block;
+    (void)state;
+    for (g = 0; g < sizeof gens / sizeof gens[0]; g++)
+        for (block = 4; block <= 8; block += 4) {
+            isocast_volume *v = generate(gens[g], 37, 61, 19);
+            assert_true(compare_volume(v, block, 0) > 0);
+            isocast_volume_release(v);
+        }
+}
+
+/* Every k x packet x adaptive combination on one field, both block sizes. */
+static void full_sweep_matches(void **state)
+{
+    uint32_t block;
+    (void)state;
+    for (block = 4; block <= 8; block += 4) {
+        isocast_volume *v = generate(ISOCAST_GEN_MARSCHNER_LOBB, 41, 41, 41);
+        assert_true(compare_volume(v, block, 1) > 0);
+        isocast_volume_release(v);
+    }
+}
+
+/* Lists bound the work: small k resumes, large k does not; empty lists cast nothing. */
+static void statistics_are_consistent(void **state)
+{
+    isocast_volume *v = generate(ISOCAST_GEN_TURBULENCE, 48, 48, 48);
+    isocast_index *x = NULL;
+    isocast_renderer *r;
+    isocast_frame_stats s1 = ISOCAST_FRAME_STATS_INIT, s64 = ISOCAST_FRAME_STATS_INIT;
+    image *img = (image *)malloc(sizeof *img);
+    (void)state;
+    assert_ok(isocast_index_build(&x, v, NULL));
+    r = renderer_for(x);
+    assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_RENDER_MODE, ISOCAST_MODE_HYBRID));
+    assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_HYBRID_K, 1));
+    render(r, img, &s1);
+    assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_HYBRID_K, 64));
+    render(r, img, &s64);
+    assert_int_equal(s1.lists_empty + s1.lists_partial + s1.lists_full, (W / 2) * (H / 2));
+    assert_true(s1.lists_full > 0);
+    assert_true(s1.resumed > 0);
+    assert_true(s64.resumed < s1.resumed);
+    assert_int_equal(s1.hits, s64.hits);
+    assert_int_equal(s1.hits + s1.misses, s1.rays_cast);
+    assert_int_equal(s1.misses, s1.miss_after_partial + s1.miss_after_full);
+    assert_true(s1.rays_cast <= (uint64_t)(W * H) - 4 * s1.lists_empty);
+    assert_true(s1.bono_nodes_visited > 0 && s1.blocks_projected > 0);
+    free(img);
+    isocast_renderer_release(r);
+    isocast_index_release(x);
+    isocast_volume_release(v);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(every_generator_matches),
+        cmocka_unit_test(full_sweep_matches),
+        cmocka_unit_test(statistics_are_consistent),
+    };
+    return cmocka_run_group_tests_name("hybrid", tests, NULL, NULL);
+}
