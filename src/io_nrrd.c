@@ -389,6 +389,7 @@ static isocast_status header_layout(const nrrd_header *h, const char *path, isoc
 {
     isocast_status st;
     int a;
+    memset(lay, 0, sizeof *lay);
     if (!h->has_type) return missing(path, "type");
     if (!h->has_dimension) return missing(path, "dimension");
     if (!h->has_sizes) return missing(path, "sizes");

@@ -270,6 +270,7 @@ static isocast_status raw_layout(const isocast_raw_desc *d, isocast__sample_layo
     const float sp[3] = {d->spacing.x, d->spacing.y, d->spacing.z};
     isocast_status st;
     int a;
+    memset(lay, 0, sizeof *lay);
     for (a = 0; a < 4; a++)
         if (d->reserved[a])
             return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "desc->reserved[%d] must be zero", a);

@@ -3,7 +3,8 @@
  * libpng reports errors by longjmp; the jump lands in write_png_file(), whose
  * locals are all set before setjmp and never changed afterwards, and the
  * writing itself happens in a separate function, so nothing the handler uses
- * can be clobbered.  On any failure the partial file is removed.            */
+ * can be clobbered.  A failed write may leave a partial file behind: the path
+ * is the caller's (it may be a device or a link), so it is never removed.    */
 #include "isocast_internal.h"
 
 #include <errno.h>
@@ -74,25 +75,22 @@ static isocast_status write_png_file(const char *path, const pngw_job *job)
     if (!png || !info) {
         png_destroy_write_struct(png ? &png : NULL, NULL);
         fclose(fp);
-        remove(path);
         return isocast__fail(ISOCAST_ERR_OUT_OF_MEMORY, "libpng write structures");
     }
     if (setjmp(png_jmpbuf(png))) {
         png_destroy_write_struct(&png, &info);
         fclose(fp);
-        remove(path);
         return isocast__fail(ISOCAST_ERR_IO, "writing %s: libpng: %s", path, err.msg);
     }
     png_init_io(png, fp);
     emit(png, info, job);
     png_destroy_write_struct(&png, &info);
+    errno = 0;
     closed = ferror(fp) == 0;
     if (fclose(fp) != 0) closed = 0;
-    if (!closed) {
-        int e = errno;
-        remove(path);
-        return isocast__fail(ISOCAST_ERR_IO, "writing %s: %s", path, strerror(e));
-    }
+    if (!closed)
+        return isocast__fail(ISOCAST_ERR_IO, "writing %s: %s", path,
+                             errno ? strerror(errno) : "write error");
     return ISOCAST_OK;
 }
 

@@ -12,8 +12,8 @@
  *   SPHERE           [0] radius fraction 0.7                     [-D, D]         0
  *   TORUS            [0] major fraction 0.5, [1] minor 0.15      [-D, D]         0
  *   NESTED_SPHERES   -                                           [-1, 1]         0.5
- *   TURBULENCE       [0] half-width of the layer 0.25,           [0, 1]          0.5
- *                    [1] feature frequency scale 1
+ *   TURBULENCE       [0] half-width of the layer 0.4 (<= 10),    [0, 1]          0.5
+ *                    [1] feature frequency scale 1 (<= 1000)
  * D is half the volume's diagonal in voxels (at least 1); values outside the
  * natural range are clamped by the integer mapping.  Parameters a generator
  * does not use must be zero (reserved for later meanings).
@@ -119,18 +119,20 @@ static void torus_row(const synth *s, uint32_t y, uint32_t z, double *out)
 
 /* ---- turbulence: gradient noise, domain warping, a mixing layer ------------------
  * A layer of "heavy" fluid (1) above "light" fluid (0), mixed by noise:
- *     val = clamp01(0.5 + S * (B * t + fbm(q)))
+ *     val = clamp01(0.5 + S * (bias(t) + fbm(q))),  bias(t) = B t + (1 - B) t^3
  * with t = (z_n - 0.5) / w the height in the layer (z_n = z / (nz - 1), w its
- * half-width), fbm a sum of octaves of 3D gradient noise and q the sample's
- * position displaced by a low-frequency vector noise (domain warping; the
- * displacement also bends the layer, so the interface overhangs and folds
- * into bubbles and spikes).  Coordinates are normalised isotropically
- * (voxel / (max(dims) - 1)) so the features keep their size and shape at
- * every resolution; octaves with fewer than TURB_MIN_VOXELS_PER_CELL voxels
- * per lattice cell are dropped (they would only alias), which also keeps
- * small volumes cheap.  Every noise value is clamped to [-1, 1], so the
- * early exits below (when the remaining octaves cannot bring the value back
- * into [0, 1]) never change a sample.                                        */
+ * half-width: at |t| = 1 the ramp outweighs nearly all of the noise), fbm a
+ * sum of octaves of 3D gradient noise and q the sample's position displaced
+ * by a low-frequency vector noise (domain warping; the displacement also
+ * bends the layer, so the interface overhangs and folds into bubbles and
+ * spikes).  Coordinates are normalised isotropically (voxel / (max(dims) - 1))
+ * so the features keep their size and shape at every resolution; octaves
+ * with fewer than 2 * TURB_MIN_VOXELS_PER_CELL voxels per lattice cell fade
+ * out and those under TURB_MIN_VOXELS_PER_CELL are dropped (they would only
+ * alias), which also keeps small volumes cheap.  Every noise value is clamped
+ * to [-1, 1], so the early exits below (when the remaining octaves cannot
+ * bring the value back into [0, 1]) never change a sample.  Seeds and
+ * lattice offsets come from desc->seed through splitmix64: no global state. */
 #define TURB_FREQ        16.0   /* lattice cells per normalised unit, octave 0 */
 #define TURB_LACUNARITY  2.0
 #define TURB_GAIN        0.5
@@ -229,8 +231,7 @@ static inline double lattice_eval(const lattice *L, unsigned shift)
                        lerp(lerp(n001, n101, u), lerp(n011, n111, u), v), w));
 }
 
-/* The layer's ramp: slope B in the middle, +-1 at its edges (|t| = 1), where
- * it outweighs nearly all of the noise; monotonic.                          */
+/* The layer's ramp: slope B in the middle, +-1 at its edges; monotonic. */
 static inline double layer_bias(double t)
 {
     return TURB_BIAS * t + (1.0 - TURB_BIAS) * t * t * t;
@@ -421,8 +422,7 @@ static const char *generator_name(isocast_generator g)
     return "?";
 }
 
-/* params[i] for i < used: finite, and positive when require_positive; 0 => def.
- * params[i] for i >= used must be zero.                                       */
+/* params[i] for i < used: finite and >= 0, 0 => defs[i]; the others must be zero. */
 static isocast_status get_params(const isocast_generator_desc *d, int used, const double defs[],
                                  double out[])
 {
@@ -514,6 +514,10 @@ isocast_status isocast_volume_generate(isocast_volume **out, const isocast_gener
     case ISOCAST_GEN_TURBULENCE: {
         static const double defs[4] = {TURB_HALF_WIDTH, 1.0, 0, 0};
         if ((st = get_params(&d, 2, defs, prm)) != ISOCAST_OK) return st;
+        if (prm[0] > 10.0 || prm[1] > 1000.0)   /* keeps every lattice coordinate small */
+            return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT,
+                                 "TURBULENCE: params[0] = %g (<= 10), params[1] = %g (<= 1000)",
+                                 prm[0], prm[1]);
         s.row = turb_row;
         s.p[1] = 1.0 / prm[0];
         s.p[3] = prm[1];

@@ -1,0 +1,479 @@
+/* test_synth.c - isocast_volume_generate: the fields, their integer mapping,
+ * determinism, thread independence and the error paths. */
+#include "testutil.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifndef M_PI
+#  define M_PI 3.14159265358979323846
+#endif
+
+static isocast_volume *gen(isocast_generator g, uint32_t nx, uint32_t ny, uint32_t nz,
+                           isocast_scalar_type type, uint32_t threads)
+{
+    isocast_generator_desc d = ISOCAST_GENERATOR_DESC_INIT;
+    isocast_volume *v = NULL;
+    d.generator = g;
+    d.dims[0] = nx; d.dims[1] = ny; d.dims[2] = nz;
+    d.type = type;
+    d.num_threads = threads;
+    assert_ok(isocast_volume_generate(&v, &d));
+    assert_non_null(v);
+    return v;
+}
+
+static double val(const isocast_volume *v, uint32_t x, uint32_t y, uint32_t z)
+{
+    double f = NAN;
+    assert_ok(isocast_volume_get_value(v, x, y, z, &f));
+    return f;
+}
+
+static isocast_volume_info info_of(const isocast_volume *v)
+{
+    isocast_volume_info info = ISOCAST_VOLUME_INFO_INIT;
+    assert_ok(isocast_volume_get_info(v, &info));
+    return info;
+}
+
+/* All samples, x fastest (caller frees). */
+static double *all_samples(const isocast_volume *v)
+{
+    isocast_volume_info info = info_of(v);
+    size_t n = (size_t)info.dims[0] * info.dims[1] * info.dims[2], i = 0;
+    double *s = (double *)malloc(n * sizeof *s);
+    uint32_t x, y, z;
+    assert_non_null(s);
+    for (z = 0; z < info.dims[2]; z++)
+        for (y = 0; y < info.dims[1]; y++)
+            for (x = 0; x < info.dims[0]; x++) s[i++] = val(v, x, y, z);
+    return s;
+}
+
+static void assert_same_samples(const isocast_volume *a, const isocast_volume *b)
+{
+    isocast_volume_info ia = info_of(a), ib = info_of(b);
+    size_t n, i;
+    double *sa, *sb;
+    assert_memory_equal(ia.dims, ib.dims, sizeof ia.dims);
+    assert_int_equal(ia.type, ib.type);
+    n = (size_t)ia.dims[0] * ia.dims[1] * ia.dims[2];
+    sa = all_samples(a);
+    sb = all_samples(b);
+    for (i = 0; i < n; i++)
+        if (memcmp(&sa[i], &sb[i], sizeof sa[i]) != 0)
+            fail_msg("sample %zu differs: %.17g vs %.17g", i, sa[i], sb[i]);
+    free(sa);
+    free(sb);
+}
+
+/* ---- Marschner-Lobb, computed here from the published formula -------------- */
+static double ml_ref(uint32_t i, uint32_t j, uint32_t k, uint32_t n, double fm, double alpha)
+{
+    double x = -1.0 + 2.0 * i / (n - 1.0), y = -1.0 + 2.0 * j / (n - 1.0);
+    double z = -1.0 + 2.0 * k / (n - 1.0);
+    double r = sqrt(x * x + y * y);
+    double rho = cos(2.0 * M_PI * fm * cos(M_PI * r / 2.0));
+    return (1.0 - sin(M_PI * z / 2.0) + alpha * (1.0 + rho)) / (2.0 * (1.0 + alpha));
+}
+
+static const uint32_t ml_points[][3] = {
+    {20, 20, 20}, {0, 0, 0}, {40, 40, 40}, {3, 17, 29}, {40, 0, 11}, {20, 20, 0}, {20, 20, 40},
+    {31, 8, 20}, {25, 20, 20}, {10, 33, 5}};
+
+static void test_ml_f32(void **state)
+{
+    isocast_volume *v = gen(ISOCAST_GEN_MARSCHNER_LOBB, 41, 41, 41, 0, 0);
+    isocast_volume_info info = info_of(v);
+    size_t i;
+    double *s;
+    (void)state;
+    assert_int_equal(info.type, ISOCAST_SCALAR_F32);
+    assert_int_equal(info.dims[0], 41);
+    assert_true(info.spacing.x == 1.0f && info.spacing.y == 1.0f && info.spacing.z == 1.0f);
+    assert_true(info.origin.x == 0.0f && info.origin.y == 0.0f && info.origin.z == 0.0f);
+    assert_true(info.suggested_isovalue == 0.5);
+    /* the centre: (1 - 0 + 0.25 (1 + cos 12 pi)) / 2.5 */
+    assert_true(fabs(val(v, 20, 20, 20) - 0.6) < 1e-6);
+    for (i = 0; i < sizeof ml_points / sizeof ml_points[0]; i++) {
+        const uint32_t *p = ml_points[i];
+        double want = ml_ref(p[0], p[1], p[2], 41, 6.0, 0.25);
+        double got = val(v, p[0], p[1], p[2]);
+        if (fabs(got - want) > 1e-6)
+            fail_msg("ML(%u,%u,%u) = %.9g, formula %.9g", p[0], p[1], p[2], got, want);
+    }
+    /* The known wrong variants differ from the standard form here. */
+    {
+        double got = val(v, 20, 20, 10);          /* z = -0.5: sin flips if the sign is wrong */
+        double flipped = (1.0 + sin(M_PI * -0.5 / 2.0) + 0.25 * 2.0) / 2.5;
+        assert_true(fabs(got - ml_ref(20, 20, 10, 41, 6.0, 0.25)) < 1e-6);
+        assert_true(fabs(got - flipped) > 0.1);
+    }
+    s = all_samples(v);
+    for (i = 0; i < 41u * 41u * 41u; i++) assert_true(s[i] >= 0.0 && s[i] <= 1.0);
+    free(s);
+    assert_true(info.value_min >= 0.0 && info.value_max <= 1.0);
+    assert_true(info.value_max - info.value_min > 0.9);
+    isocast_volume_release(v);
+}
+
+static void test_ml_params_and_f64(void **state)
+{
+    isocast_generator_desc d = ISOCAST_GENERATOR_DESC_INIT;
+    isocast_volume *v = NULL;
+    size_t i;
+    (void)state;
+    d.generator = ISOCAST_GEN_MARSCHNER_LOBB;
+    d.dims[0] = d.dims[1] = d.dims[2] = 41;
+    d.type = ISOCAST_SCALAR_F64;
+    d.params[0] = 3.0;
+    d.params[1] = 0.5;
+    assert_ok(isocast_volume_generate(&v, &d));
+    assert_int_equal(info_of(v).type, ISOCAST_SCALAR_F64);
+    for (i = 0; i < sizeof ml_points / sizeof ml_points[0]; i++) {
+        const uint32_t *p = ml_points[i];
+        assert_true(fabs(val(v, p[0], p[1], p[2]) - ml_ref(p[0], p[1], p[2], 41, 3.0, 0.5)) < 1e-12);
+    }
+    isocast_volume_release(v);
+}
+
+static void test_ml_integer_types(void **state)
+{
+    isocast_volume *u16 = gen(ISOCAST_GEN_MARSCHNER_LOBB, 41, 41, 41, ISOCAST_SCALAR_U16, 0);
+    isocast_volume *i16 = gen(ISOCAST_GEN_MARSCHNER_LOBB, 41, 41, 41, ISOCAST_SCALAR_I16, 0);
+    isocast_volume *u8 = gen(ISOCAST_GEN_MARSCHNER_LOBB, 41, 41, 41, ISOCAST_SCALAR_U8, 0);
+    size_t i;
+    (void)state;
+    assert_int_equal(info_of(u16).type, ISOCAST_SCALAR_U16);
+    assert_true(info_of(u16).suggested_isovalue == 0.5 * 65535.0);
+    assert_true(info_of(i16).suggested_isovalue == 0.5 * 65535.0 - 32768.0);
+    assert_true(info_of(u8).suggested_isovalue == 127.5);
+    for (i = 0; i < sizeof ml_points / sizeof ml_points[0]; i++) {
+        const uint32_t *p = ml_points[i];
+        double f = ml_ref(p[0], p[1], p[2], 41, 6.0, 0.25);
+        double got = val(u16, p[0], p[1], p[2]);
+        if (got != round(f * 65535.0))
+            fail_msg("U16 ML(%u,%u,%u) = %g, want round(%.9g * 65535) = %g", p[0], p[1], p[2],
+                     got, f, round(f * 65535.0));
+        assert_true(val(i16, p[0], p[1], p[2]) == round(f * 65535.0) - 32768.0);
+        assert_true(val(u8, p[0], p[1], p[2]) == round(f * 255.0));
+    }
+    assert_true(val(u16, 20, 20, 20) == round(0.6 * 65535.0));
+    isocast_volume_release(u16);
+    isocast_volume_release(i16);
+    isocast_volume_release(u8);
+}
+
+/* ---- spheres and the torus ------------------------------------------------------ */
+static void test_sphere(void **state)
+{
+    /* 41 x 33 x 25: centre (20, 16, 12), R = 0.7 * (25 - 1) / 2 = 8.4 */
+    isocast_volume *v = gen(ISOCAST_GEN_SPHERE, 41, 33, 25, 0, 0);
+    isocast_volume_info info = info_of(v);
+    (void)state;
+    assert_int_equal(info.type, ISOCAST_SCALAR_F32);
+    assert_true(info.suggested_isovalue == 0.0);
+    assert_true(fabs(val(v, 20, 16, 12) - 8.4) < 1e-5);
+    assert_true(val(v, 0, 0, 0) < 0.0);
+    assert_true(val(v, 40, 32, 24) < 0.0);
+    assert_true(fabs(val(v, 0, 0, 0) - (8.4 - sqrt(400.0 + 256.0 + 144.0))) < 1e-5);
+    assert_true(val(v, 28, 16, 12) > 0.0);          /* 8 < R */
+    assert_true(val(v, 29, 16, 12) < 0.0);          /* 9 > R */
+    assert_true(fabs(val(v, 23, 20, 12) - (8.4 - 5.0)) < 1e-5);
+    assert_true(fabs(info.value_max - 8.4) < 1e-5);
+    isocast_volume_release(v);
+
+    /* U8: the natural range is [-D, D] with D half the diagonal; iso 0 -> 127.5 */
+    v = gen(ISOCAST_GEN_SPHERE, 33, 33, 33, ISOCAST_SCALAR_U8, 0);
+    info = info_of(v);
+    assert_true(info.suggested_isovalue == 127.5);
+    assert_true(val(v, 16, 16, 16) > 127.5);
+    assert_true(val(v, 0, 0, 0) < 127.5);
+    {
+        double D = 16.0 * sqrt(3.0), R = 0.7 * 16.0;
+        assert_true(val(v, 16, 16, 16) == round((R + D) / (2.0 * D) * 255.0));
+        assert_true(val(v, 0, 0, 0) == round((R - D + D) / (2.0 * D) * 255.0));
+    }
+    isocast_volume_release(v);
+}
+
+static void test_torus(void **state)
+{
+    /* 65^3: c = 32, major 0.5 * 32 = 16, minor 0.15 * 32 = 4.8 */
+    isocast_volume *v = gen(ISOCAST_GEN_TORUS, 65, 65, 65, 0, 0);
+    int k;
+    (void)state;
+    assert_true(info_of(v).suggested_isovalue == 0.0);
+    assert_true(fabs(val(v, 48, 32, 32) - 4.8) < 1e-5);   /* on the core circle */
+    assert_true(fabs(val(v, 32, 16, 32) - 4.8) < 1e-5);
+    assert_true(val(v, 32, 32, 32) < 0.0);                 /* the hole */
+    assert_true(fabs(val(v, 32, 32, 32) - (4.8 - 16.0)) < 1e-5);
+    assert_true(val(v, 48, 32, 40) < 0.0);                 /* 8 above the core */
+    assert_true(val(v, 48, 32, 36) > 0.0);                 /* 4 above the core */
+    for (k = 0; k < 16; k++) {                             /* around the core circle */
+        double a = 2.0 * M_PI * k / 16.0;
+        uint32_t x = (uint32_t)lround(32.0 + 16.0 * cos(a)), y = (uint32_t)lround(32.0 + 16.0 * sin(a));
+        assert_true(val(v, x, y, 32) > 0.0);
+    }
+    assert_true(val(v, 0, 0, 0) < 0.0);
+    isocast_volume_release(v);
+}
+
+static void test_nested_spheres(void **state)
+{
+    isocast_volume *v = gen(ISOCAST_GEN_NESTED_SPHERES, 33, 33, 33, 0, 0);
+    uint32_t k;
+    (void)state;
+    assert_true(info_of(v).suggested_isovalue == 0.5);
+    assert_true(fabs(val(v, 16, 16, 16) - 1.0) < 1e-7);
+    for (k = 0; k <= 16; k++) {
+        assert_true(fabs(val(v, 16 + k, 16, 16) - (1.0 - k / 16.0)) < 1e-6);
+        assert_true(fabs(val(v, 16, 16 - k, 16) - (1.0 - k / 16.0)) < 1e-6);
+    }
+    assert_true(fabs(val(v, 19, 20, 16) - 0.6875) < 1e-6);    /* distance 5 */
+    isocast_volume_release(v);
+    v = gen(ISOCAST_GEN_NESTED_SPHERES, 33, 33, 33, ISOCAST_SCALAR_U16, 0);
+    assert_true(info_of(v).suggested_isovalue == 0.75 * 65535.0);
+    assert_true(val(v, 16, 16, 16) == 65535.0);
+    assert_true(val(v, 24, 16, 16) == round(0.75 * 65535.0));
+    isocast_volume_release(v);
+}
+
+/* ---- turbulence ------------------------------------------------------------------ */
+static isocast_volume *turb(uint32_t n, uint64_t seed, uint32_t threads)
+{
+    isocast_generator_desc d = ISOCAST_GENERATOR_DESC_INIT;
+    isocast_volume *v = NULL;
+    d.generator = ISOCAST_GEN_TURBULENCE;
+    d.dims[0] = d.dims[1] = d.dims[2] = n;
+    d.seed = seed;
+    d.num_threads = threads;
+    assert_ok(isocast_volume_generate(&v, &d));
+    return v;
+}
+
+static void test_turbulence_basics(void **state)
+{
+    isocast_volume *a = turb(64, 7, 0), *b = turb(64, 7, 2), *c = turb(64, 8, 0);
+    isocast_volume_info info = info_of(a);
+    double *sa, *sc;
+    size_t n = 64u * 64u * 64u, i, differ = 0, inside = 0, bottom_in = 0, top_in = 0;
+    (void)state;
+    assert_int_equal(info.type, ISOCAST_SCALAR_U8);
+    assert_true(info.suggested_isovalue == 127.5);
+    assert_true(info.value_min == 0.0 && info.value_max == 255.0);
+    assert_same_samples(a, b);
+    sa = all_samples(a);
+    sc = all_samples(c);
+    for (i = 0; i < n; i++) {
+        differ += sa[i] != sc[i];
+        inside += sa[i] >= info.suggested_isovalue;
+    }
+    for (i = 0; i < 64u * 64u; i++) {
+        bottom_in += sa[i] >= 127.5;
+        top_in += sa[n - 1 - i] >= 127.5;
+    }
+    assert_true(differ > n / 10);                       /* another seed, another field */
+    assert_true(inside > n / 4 && inside < 3 * n / 4);  /* both classes, about half each */
+    assert_true(bottom_in == 0);                        /* light fluid below */
+    assert_true(top_in == 64u * 64u);                   /* heavy fluid above */
+    free(sa);
+    free(sc);
+    isocast_volume_release(a);
+    isocast_volume_release(b);
+    isocast_volume_release(c);
+}
+
+/* Depth complexity: sign changes of (f - iso) along every z column. */
+static double mean_z_crossings(const isocast_volume *v, double iso)
+{
+    isocast_volume_info info = info_of(v);
+    uint32_t nx = info.dims[0], ny = info.dims[1], nz = info.dims[2], x, y, z;
+    double *s = all_samples(v);
+    uint64_t total = 0;
+    for (y = 0; y < ny; y++)
+        for (x = 0; x < nx; x++) {
+            int prev = s[x + (size_t)nx * y] >= iso;
+            for (z = 1; z < nz; z++) {
+                int cur = s[x + (size_t)nx * (y + (size_t)ny * z)] >= iso;
+                total += cur != prev;
+                prev = cur;
+            }
+        }
+    free(s);
+    return (double)total / ((double)nx * ny);
+}
+
+static void test_turbulence_depth_complexity(void **state)
+{
+    isocast_volume *v = turb(128, 1, 0);
+    double m = mean_z_crossings(v, info_of(v).suggested_isovalue);
+    (void)state;
+    print_message("# turbulence 128^3: %.2f crossings per z column\n", m);
+    assert_true(m >= 6.0);
+    isocast_volume_release(v);
+    v = turb(96, 12345, 0);
+    m = mean_z_crossings(v, info_of(v).suggested_isovalue);
+    print_message("# turbulence 96^3: %.2f crossings per z column\n", m);
+    assert_true(m >= 6.0);
+    isocast_volume_release(v);
+}
+
+static void test_turbulence_params(void **state)
+{
+    isocast_generator_desc d = ISOCAST_GENERATOR_DESC_INIT;
+    isocast_volume *v = NULL, *w = NULL;
+    (void)state;
+    d.generator = ISOCAST_GEN_TURBULENCE;
+    d.dims[0] = d.dims[1] = d.dims[2] = 48;
+    d.type = ISOCAST_SCALAR_F32;
+    assert_ok(isocast_volume_generate(&v, &d));
+    assert_true(info_of(v).suggested_isovalue == 0.5);
+    assert_true(info_of(v).value_min >= 0.0 && info_of(v).value_max <= 1.0);
+    d.params[0] = 0.4;            /* the default, spelled out */
+    d.params[1] = 1.0;
+    assert_ok(isocast_volume_generate(&w, &d));
+    assert_same_samples(v, w);
+    isocast_volume_release(w);
+    d.params[1] = 2.0;            /* finer features: a different field */
+    assert_ok(isocast_volume_generate(&w, &d));
+    assert_true(val(v, 10, 20, 24) != val(w, 10, 20, 24) || val(v, 30, 5, 22) != val(w, 30, 5, 22));
+    isocast_volume_release(w);
+    isocast_volume_release(v);
+}
+
+/* ---- thread independence and defaults ------------------------------------------- */
+static void test_threads_do_not_matter(void **state)
+{
+    static const isocast_generator gens[] = {ISOCAST_GEN_MARSCHNER_LOBB, ISOCAST_GEN_SPHERE,
+                                             ISOCAST_GEN_TORUS, ISOCAST_GEN_NESTED_SPHERES,
+                                             ISOCAST_GEN_TURBULENCE};
+    size_t g;
+    (void)state;
+    for (g = 0; g < sizeof gens / sizeof gens[0]; g++) {
+        isocast_volume *a = gen(gens[g], 37, 29, 23, 0, 1);
+        isocast_volume *b = gen(gens[g], 37, 29, 23, 0, 3);
+        isocast_volume *c = gen(gens[g], 37, 29, 23, ISOCAST_SCALAR_U16, 1);
+        isocast_volume *e = gen(gens[g], 37, 29, 23, ISOCAST_SCALAR_U16, 3);
+        assert_same_samples(a, b);
+        assert_same_samples(c, e);
+        assert_true(info_of(a).suggested_isovalue == info_of(b).suggested_isovalue);
+        isocast_volume_release(a);
+        isocast_volume_release(b);
+        isocast_volume_release(c);
+        isocast_volume_release(e);
+    }
+}
+
+static void test_defaults_and_small(void **state)
+{
+    isocast_generator_desc d = ISOCAST_GENERATOR_DESC_INIT;
+    isocast_volume *v = NULL;
+    isocast_volume_info info;
+    (void)state;
+    d.generator = ISOCAST_GEN_SPHERE;
+    d.dims[1] = 10;
+    assert_ok(isocast_volume_generate(&v, &d));
+    info = info_of(v);
+    assert_int_equal(info.dims[0], 64);
+    assert_int_equal(info.dims[1], 10);
+    assert_int_equal(info.dims[2], 64);
+    isocast_volume_release(v);
+    /* one sample: every generator stays finite */
+    {
+        static const isocast_generator gens[] = {ISOCAST_GEN_MARSCHNER_LOBB, ISOCAST_GEN_SPHERE,
+                                                 ISOCAST_GEN_TORUS, ISOCAST_GEN_NESTED_SPHERES,
+                                                 ISOCAST_GEN_TURBULENCE};
+        size_t g;
+        for (g = 0; g < sizeof gens / sizeof gens[0]; g++) {
+            v = gen(gens[g], 1, 1, 1, ISOCAST_SCALAR_F32, 0);
+            assert_true(isfinite(val(v, 0, 0, 0)));
+            assert_int_equal(info_of(v).nonfinite_count, 0);
+            isocast_volume_release(v);
+            v = gen(gens[g], 5, 1, 3, ISOCAST_SCALAR_F32, 4);
+            assert_int_equal(info_of(v).nonfinite_count, 0);
+            isocast_volume_release(v);
+        }
+    }
+}
+
+/* ---- errors -------------------------------------------------------------------------- */
+static void expect_fail(const isocast_generator_desc *d, isocast_status want)
+{
+    isocast_volume *v = (isocast_volume *)(uintptr_t)1;   /* must be reset to NULL */
+    isocast_status st = isocast_volume_generate(&v, d);
+    if (st != want)
+        fail_msg("got %s (%s), want %s", isocast_status_name(st), isocast_last_error_message(),
+                 isocast_status_name(want));
+    assert_null(v);
+    assert_true(strlen(isocast_last_error_message()) > 0);
+}
+
+static void test_errors(void **state)
+{
+    isocast_generator_desc d = ISOCAST_GENERATOR_DESC_INIT, e;
+    isocast_volume *v = (isocast_volume *)(uintptr_t)1;
+    (void)state;
+    d.generator = ISOCAST_GEN_SPHERE;
+    d.dims[0] = d.dims[1] = d.dims[2] = 8;
+
+    assert_int_equal(isocast_volume_generate(NULL, &d), ISOCAST_ERR_INVALID_ARGUMENT);
+    assert_int_equal(isocast_volume_generate(&v, NULL), ISOCAST_ERR_INVALID_ARGUMENT);
+    assert_null(v);
+
+    e = d; e.size = 8;                         expect_fail(&e, ISOCAST_ERR_ABI_MISMATCH);
+    e = d; e.size = 0;                         expect_fail(&e, ISOCAST_ERR_ABI_MISMATCH);
+    e = d; e.size = sizeof e - 8;              expect_fail(&e, ISOCAST_ERR_ABI_MISMATCH);
+    e = d; e.generator = (isocast_generator)0;  expect_fail(&e, ISOCAST_ERR_UNSUPPORTED);
+    e = d; e.generator = (isocast_generator)99; expect_fail(&e, ISOCAST_ERR_UNSUPPORTED);
+    e = d; e.type = (isocast_scalar_type)17;   expect_fail(&e, ISOCAST_ERR_UNSUPPORTED);
+    e = d; e.reserved32 = 1;                   expect_fail(&e, ISOCAST_ERR_INVALID_ARGUMENT);
+    e = d; e.reserved[0] = 1;                  expect_fail(&e, ISOCAST_ERR_INVALID_ARGUMENT);
+    e = d; e.reserved[2] = 1;                  expect_fail(&e, ISOCAST_ERR_INVALID_ARGUMENT);
+    e = d; e.dims[1] = 70000;                  expect_fail(&e, ISOCAST_ERR_INVALID_ARGUMENT);
+    e = d; e.dims[0] = e.dims[1] = e.dims[2] = 65535; expect_fail(&e, ISOCAST_ERR_INVALID_ARGUMENT);
+    e = d; e.params[0] = -1.0;                 expect_fail(&e, ISOCAST_ERR_INVALID_ARGUMENT);
+    e = d; e.params[0] = NAN;                  expect_fail(&e, ISOCAST_ERR_INVALID_ARGUMENT);
+    e = d; e.params[0] = INFINITY;             expect_fail(&e, ISOCAST_ERR_INVALID_ARGUMENT);
+    e = d; e.params[1] = 0.5;                  expect_fail(&e, ISOCAST_ERR_INVALID_ARGUMENT); /* unused */
+    e = d; e.generator = ISOCAST_GEN_NESTED_SPHERES; e.params[0] = 1.0;
+    expect_fail(&e, ISOCAST_ERR_INVALID_ARGUMENT);
+    e = d; e.generator = ISOCAST_GEN_TURBULENCE; e.params[1] = 1e9;
+    expect_fail(&e, ISOCAST_ERR_INVALID_ARGUMENT);
+
+    /* A newer caller: a larger struct whose extra bytes are zero is fine,
+     * a non-zero extra byte is not. */
+    {
+        struct { isocast_generator_desc d; uint64_t extra[2]; } big;
+        memset(&big, 0, sizeof big);
+        big.d = d;
+        big.d.size = sizeof big;
+        v = NULL;
+        assert_ok(isocast_volume_generate(&v, &big.d));
+        assert_non_null(v);
+        isocast_volume_release(v);
+        big.extra[1] = 5;
+        expect_fail(&big.d, ISOCAST_ERR_ABI_MISMATCH);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_ml_f32),
+        cmocka_unit_test(test_ml_params_and_f64),
+        cmocka_unit_test(test_ml_integer_types),
+        cmocka_unit_test(test_sphere),
+        cmocka_unit_test(test_torus),
+        cmocka_unit_test(test_nested_spheres),
+        cmocka_unit_test(test_turbulence_basics),
+        cmocka_unit_test(test_turbulence_depth_complexity),
+        cmocka_unit_test(test_turbulence_params),
+        cmocka_unit_test(test_threads_do_not_matter),
+        cmocka_unit_test(test_defaults_and_small),
+        cmocka_unit_test(test_errors),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
