@@ -170,6 +170,14 @@ typedef struct isocast__bono_node {
 
 #define ISOCAST__BLOCK_CHILDREN 0xffffffffu
 
+/* Set bits of an 8-bit mask (no -mpopcnt assumed). */
+static inline uint32_t isocast__popcount8(uint32_t m)
+{
+    m = m - ((m >> 1) & 0x55u);
+    m = (m & 0x33u) + ((m >> 2) & 0x33u);
+    return (m + (m >> 4)) & 0x0fu;
+}
+
 struct isocast_index {
     isocast__refcount   rc;
     isocast_volume     *volume;

@@ -183,7 +183,7 @@ static void append(isocast__lists *l, const rect *r, uint32_t entry, uint32_t bl
             if (n >= l->k) continue;
             l->entries[pk * l->k + n] = entry;
             l->count[pk] = (uint16_t)(n + 1);
-            if (n + 1 == l->k) l->resume[pk] = block;
+            if ((uint32_t)n + 1u == l->k) l->resume[pk] = block;
         }
 }
 
@@ -260,7 +260,7 @@ static void visit_node(isocast__phase1 *p, uint32_t ni)
                                             nd->org[2] + (uint32_t)((oct >> 2) & 1));
             if (isocast__range_hits(x->block_range[id], p->codes)) visit_block(p, id);
         } else {
-            uint32_t ci = nd->first + (uint32_t)__builtin_popcount(nd->mask & ((1u << oct) - 1u));
+            uint32_t ci = nd->first + isocast__popcount8(nd->mask & ((1u << oct) - 1u));
             if (isocast__range_hits(x->nodes[ci].range, p->codes)) visit_node(p, ci);
         }
     }

@@ -23,7 +23,7 @@ typedef struct settings {
     double  eye[3], target[3], up[3], fovy, ortho_height;
     int32_t projection, normal_method;
     double  surface[3], background[3], ambient;
-    int32_t k, packet, adaptive, curve;
+    int32_t k, packet, adaptive, curve, schedule;
 } settings;
 
 enum { STATE_IDLE = 0, STATE_RUNNING = 1, STATE_DELIVERING = 2 };
@@ -290,6 +290,26 @@ static void groups_job(void *p, uint32_t thread)
     slot->phase2_ms = isocast__now_ms() - t0;
 }
 
+/* Baseline: thread i renders its own contiguous band of tile rows, no sharing. */
+static void static_job(void *p, uint32_t thread)
+{
+    isocast_renderer *r = (isocast_renderer *)p;
+    thread_slot *slot = &r->slots[thread];
+    uint32_t threads = isocast__pool_size(r->pool), ty;
+    uint32_t y0 = (uint32_t)((uint64_t)r->tiles_y * thread / threads), y1 = (uint32_t)((uint64_t)r->tiles_y * (thread + 1) / threads);
+    isocast__trace_ctx ctx;
+    double t0 = isocast__now_ms();
+    trace_ctx_init(r, &ctx, slot);
+    for (ty = y0; ty < y1 && !cancelled(r); ty++) {
+        uint32_t tx;
+        for (tx = 0; tx < r->tiles_x; tx++) render_tile(r, &ctx, slot, ty * r->tiles_x + tx);
+        slot->tasks++;
+        __atomic_fetch_add(&r->tiles_done, r->tiles_x, __ATOMIC_RELEASE);
+        if (thread == 0) maybe_progress(r);
+    }
+    slot->phase2_ms = isocast__now_ms() - t0;
+}
+
 static isocast_status prepare_frame(isocast_renderer *r)
 {
     const settings *s = &r->frame;
@@ -395,7 +415,8 @@ static void run_frame(isocast_renderer *r)
             t1 = isocast__now_ms();
             schedule_hybrid(r, threads);
             t2 = isocast__now_ms();
-            isocast__pool_run(r->pool, groups_job, r);
+            isocast__pool_run(r->pool, r->frame.schedule == ISOCAST_SCHEDULE_STATIC ? static_job
+                                       : r->frame.schedule == ISOCAST_SCHEDULE_DYNAMIC ? tiles_job : groups_job, r);
             r->stats.time_phase1_ms = t1 - t0;
             r->stats.time_schedule_ms = t2 - t1;
             r->stats.time_phase2_ms = isocast__now_ms() - t2;
@@ -571,6 +592,11 @@ isocast_status isocast_renderer_set_int(isocast_renderer *r, isocast_param p, in
             st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "curve %d is unknown", value);
         else s->curve = value;
         break;
+    case ISOCAST_PARAM_SCHEDULE:
+        if (value < ISOCAST_SCHEDULE_GROUPS || value > ISOCAST_SCHEDULE_DYNAMIC)
+            st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "schedule %d is unknown", value);
+        else s->schedule = value;
+        break;
     case ISOCAST_PARAM_CAMERA_PROJECTION:
         if (value != ISOCAST_PROJECTION_PERSPECTIVE && value != ISOCAST_PROJECTION_ORTHOGRAPHIC)
             st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "projection %d is unknown", value);
@@ -678,6 +704,7 @@ isocast_status isocast_renderer_get_int(isocast_renderer *r, isocast_param p, in
     case ISOCAST_PARAM_HYBRID_PACKET:     *out = s->packet; break;
     case ISOCAST_PARAM_HYBRID_ADAPTIVE:   *out = s->adaptive; break;
     case ISOCAST_PARAM_TILE_CURVE:        *out = s->curve; break;
+    case ISOCAST_PARAM_SCHEDULE:          *out = s->schedule; break;
     case ISOCAST_PARAM_CAMERA_PROJECTION: *out = s->projection; break;
     case ISOCAST_PARAM_NORMAL_METHOD:     *out = s->normal_method; break;
     default: st = wrong_type(p, "int");

@@ -19,39 +19,54 @@
 
 typedef struct seg { int oct; double ta, tb; } seg;
 
-/* Children of a node split at plane[a] (where has[a]) along [t0, t1], in ray order. */
+/* Children of a node split at plane[a] (where has[a]) along [t0, t1], in ray order.
+ * Crossings outside (t0, t1) become +inf and sort last; a three-element
+ * sorting network keeps the hot path short. */
 static int split_segments(const isocast__ray *ray, const int has[3], const double plane[3], double t0,
                           double t1, seg out[4])
 {
     double tc[3];
-    int ax[3], m = 0, n = 0, oct = 0, a, i, j;
+    int bit[3], n = 0, oct = 0, a, i;
     double ts;
     for (a = 0; a < 3; a++) {
-        double t;
-        if (!has[a]) continue;
-        if (ray->zero[a]) {
-            if ((double)ray->cc[a] >= plane[a]) oct |= 1 << a;
-            continue;
+        double t = INFINITY;
+        bit[a] = 1 << a;
+        if (has[a]) {
+            if (ray->zero[a]) {
+                if ((double)ray->cc[a] >= plane[a]) oct |= 1 << a;
+            } else {
+                t = (plane[a] - ray->o[a]) * ray->inv[a];
+                if (ray->d[a] > 0.0 ? t <= t0 : t > t0) oct |= 1 << a;
+                if (!(t > t0 && t < t1)) t = INFINITY;
+            }
         }
-        t = (plane[a] - ray->o[a]) * ray->inv[a];
-        if (ray->d[a] > 0.0 ? t <= t0 : t > t0) oct |= 1 << a;
-        if (t > t0 && t < t1) { tc[m] = t; ax[m] = a; m++; }
+        tc[a] = t;
     }
-    for (i = 1; i < m; i++)             /* at most three: insertion sort */
-        for (j = i; j > 0 && tc[j] < tc[j - 1]; j--) {
-            double tt = tc[j]; int aa = ax[j];
-            tc[j] = tc[j - 1]; ax[j] = ax[j - 1];
-            tc[j - 1] = tt; ax[j - 1] = aa;
-        }
+#define ISOCAST__CSWAP(i, j) if (tc[j] < tc[i]) { double tt = tc[i]; int bb = bit[i]; \
+        tc[i] = tc[j]; bit[i] = bit[j]; tc[j] = tt; bit[j] = bb; }
+    ISOCAST__CSWAP(0, 1)
+    ISOCAST__CSWAP(1, 2)
+    ISOCAST__CSWAP(0, 1)
+#undef ISOCAST__CSWAP
     ts = t0;
-    for (i = 0; i < m; i++) {
+    for (i = 0; i < 3 && tc[i] < INFINITY; i++) {
         if (tc[i] > ts) { out[n].oct = oct; out[n].ta = ts; out[n].tb = tc[i]; n++; }
-        oct ^= 1 << ax[i];
+        oct ^= bit[i];
         ts = tc[i];
     }
     if (t1 > ts) { out[n].oct = oct; out[n].ta = ts; out[n].tb = t1; n++; }
     return n;
 }
+
+static const uint8_t popcount8[256] = {
+#define ISOCAST__P2(n) n, n + 1, n + 1, n + 2
+#define ISOCAST__P4(n) ISOCAST__P2(n), ISOCAST__P2(n + 1), ISOCAST__P2(n + 1), ISOCAST__P2(n + 2)
+#define ISOCAST__P6(n) ISOCAST__P4(n), ISOCAST__P4(n + 1), ISOCAST__P4(n + 1), ISOCAST__P4(n + 2)
+    ISOCAST__P6(0), ISOCAST__P6(1), ISOCAST__P6(1), ISOCAST__P6(2)
+#undef ISOCAST__P2
+#undef ISOCAST__P4
+#undef ISOCAST__P6
+};
 
 /* Local coordinate of the ray at t in the cell starting at c along axis a,
  * snapped to the face when t is that face's crossing time. */
@@ -81,7 +96,6 @@ static int trace_cell(const isocast__trace_ctx *ctx, const isocast__ray *ray, co
     double c[8], g[8], a[3], e[3], lo, hi;
     isocast__cell_hit ch;
     int i;
-    ctx->count->steps++;
     ctx->count->cells++;
     isocast__load_cell(x->samples, cell[0], cell[1], cell[2], c);
     if (isocast__type_is_float(x->samples->type) && !cell_all_finite(c)) return 0;
@@ -221,7 +235,7 @@ static int trace_node(const isocast__trace_ctx *ctx, const isocast__ray *ray, ui
                 isocast__trace_block(ctx, ray, id, s[i].ta, s[i].tb, hit))
                 return 1;
         } else {
-            uint32_t ci = nd->first + (uint32_t)__builtin_popcount(nd->mask & ((1u << oct) - 1u));
+            uint32_t ci = nd->first + popcount8[nd->mask & ((1u << oct) - 1u)];
             if (isocast__range_hits(x->nodes[ci].range, ctx->codes) &&
                 trace_node(ctx, ray, ci, s[i].ta, s[i].tb, hit))
                 return 1;

@@ -216,12 +216,55 @@ static void statistics_are_consistent(void **state)
     isocast_volume_release(v);
 }
 
+/* The image is bit-for-bit the same for any thread count and Phase II schedule. */
+static void thread_count_does_not_change_the_image(void **state)
+{
+    static const int threads[] = {1, 2, 3, 7};
+    isocast_volume *v = generate(ISOCAST_GEN_TURBULENCE, 40, 44, 36);
+    isocast_index *x = NULL;
+    isocast_renderer *r;
+    image *ref = (image *)malloc(sizeof *ref), *img = (image *)malloc(sizeof *img);
+    int mode, t, sched;
+    (void)state;
+    assert_ok(isocast_index_build(&x, v, NULL));
+    r = renderer_for(x);
+    assert_ok(isocast_renderer_set_orbit(r, 45.0f, 22.5f, 1.0f));
+    for (mode = ISOCAST_MODE_STANDARD; mode <= ISOCAST_MODE_HYBRID; mode++) {
+        assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_RENDER_MODE, mode));
+        assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_NUM_THREADS, 1));
+        render(r, ref, NULL);
+        for (sched = ISOCAST_SCHEDULE_GROUPS; sched <= ISOCAST_SCHEDULE_DYNAMIC; sched++)
+            for (t = 0; t < 4; t++) {
+                isocast_frame_stats st = ISOCAST_FRAME_STATS_INIT;
+                isocast_thread_stats ts = ISOCAST_THREAD_STATS_INIT;
+                uint64_t rays = 0;
+                uint32_t i;
+                assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_SCHEDULE, sched));
+                assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_NUM_THREADS, threads[t]));
+                render(r, img, &st);
+                assert_same(ref, img, "thread count");
+                assert_int_equal(st.num_threads, threads[t]);
+                for (i = 0; i < st.num_threads; i++) {
+                    assert_ok(isocast_renderer_get_thread_stats(r, i, &ts));
+                    rays += ts.rays_cast;
+                }
+                assert_int_equal(rays, st.rays_cast);
+            }
+    }
+    free(ref);
+    free(img);
+    isocast_renderer_release(r);
+    isocast_index_release(x);
+    isocast_volume_release(v);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(every_generator_matches),
         cmocka_unit_test(full_sweep_matches),
         cmocka_unit_test(statistics_are_consistent),
+        cmocka_unit_test(thread_count_does_not_change_the_image),
     };
     return cmocka_run_group_tests_name("hybrid", tests, NULL, NULL);
 }

@@ -311,6 +311,8 @@ typedef enum isocast_param {
                                              half-size blocks in close views       */
     ISOCAST_PARAM_TILE_CURVE        = 11, /* int, isocast_curve: order of the hybrid
                                              Phase II tiles, default Z-order        */
+    ISOCAST_PARAM_SCHEDULE          = 12, /* int, isocast_schedule: how the hybrid
+                                             Phase II work is shared by threads     */
 
     ISOCAST_PARAM_CAMERA_EYE        = 16, /* vec3, world                           */
     ISOCAST_PARAM_CAMERA_TARGET     = 17, /* vec3, world                           */
@@ -330,6 +332,12 @@ typedef enum isocast_render_mode {
     ISOCAST_MODE_STANDARD = 1,  /* one ray per pixel through the BONO and block octrees */
     ISOCAST_MODE_HYBRID   = 2   /* Wang & JaJa: Phase I packet lists, Phase II casting */
 } isocast_render_mode;
+
+typedef enum isocast_schedule {
+    ISOCAST_SCHEDULE_GROUPS  = 0, /* the paper: weighted W/2, W/4, ... groups (default) */
+    ISOCAST_SCHEDULE_STATIC  = 1, /* baseline: p equal contiguous bands of rows        */
+    ISOCAST_SCHEDULE_DYNAMIC = 2  /* baseline: one tile at a time, dynamically         */
+} isocast_schedule;
 
 typedef enum isocast_curve {
     ISOCAST_CURVE_MORTON  = 0,
