@@ -9,113 +9,38 @@
  * lerp form, so two cells agree bit for bit on their shared face.           */
 #include "isocast_internal.h"
 
-/* Coefficients of g(s) = k[0] + k[1] s + k[2] s^2 + k[3] s^3. */
-static void cubic_along(const double g[8], const double a[3], const double b[3], double k[4])
+#define REAL double
+#define FN(name) name##_d
+#include "intersect_impl.h"
+#undef REAL
+#undef FN
+#define REAL float
+#define FN(name) name##_f
+#include "intersect_impl.h"
+#undef REAL
+#undef FN
+
+void isocast__solver_for_level(isocast__solver *sv, int level)
 {
-    double p[4], q[4], r[3], d[3];
-    int i;
-    /* Along x: e_jk(s) = p_jk + q_jk s for the four x-edges (j,k). */
-    for (i = 0; i < 4; i++) {
-        p[i] = (1.0 - a[0]) * g[2 * i] + a[0] * g[2 * i + 1];
-        q[i] = b[0] * (g[2 * i + 1] - g[2 * i]);
+    switch (level) {
+    case ISOCAST_ACCURACY_FAST:  sv->method = ISOCAST_INTERSECT_NEUBAUER; sv->steps = 1; break;
+    case ISOCAST_ACCURACY_EXACT: sv->method = ISOCAST_INTERSECT_MARMITT; sv->steps = 0; break;
+    default:                     sv->method = ISOCAST_INTERSECT_MARMITT; sv->steps = 2; break;
     }
-    /* Along y: P_k(s) = (A + B s) + (a_y + b_y s)(C + D s), k = 0 (p[0],p[1]) and 1 (p[2],p[3]). */
-    {
-        double A0 = p[0], B0 = q[0], C0 = p[1] - p[0], D0 = q[1] - q[0];
-        double A1 = p[2], B1 = q[2], C1 = p[3] - p[2], D1 = q[3] - q[2];
-        r[0] = A0 + a[1] * C0;
-        r[1] = B0 + a[1] * D0 + b[1] * C0;
-        r[2] = b[1] * D0;
-        d[0] = (A1 + a[1] * C1) - r[0];
-        d[1] = (B1 + a[1] * D1 + b[1] * C1) - r[1];
-        d[2] = b[1] * D1 - r[2];
-    }
-    /* Along z: G(s) = P_0(s) + (a_z + b_z s)(P_1(s) - P_0(s)). */
-    k[0] = r[0] + a[2] * d[0];
-    k[1] = r[1] + a[2] * d[1] + b[2] * d[0];
-    k[2] = r[2] + a[2] * d[2] + b[2] * d[1];
-    k[3] = b[2] * d[2];
 }
 
-static double horner(const double k[4], double s) { return ((k[3] * s + k[2]) * s + k[1]) * s + k[0]; }
-
-/* Roots of g'(s) = k1 + 2 k2 s + 3 k3 s^2 strictly inside (0,1), sorted; returns the count.
- * The stable quadratic form needs no division by k3: a tiny k3 only produces a
- * far-away root, which is dropped, and an extra split point never hurts. */
-static int extrema(const double k[4], double out[2])
+int isocast__intersect_cell(const double g[8], const double a[3], const double e[3], int ref_inside,
+                            const isocast__solver *sv, isocast__cell_hit *hit)
 {
-    double A = 3.0 * k[3], B = 2.0 * k[2], C = k[1];
-    double disc = B * B - 4.0 * A * C, q, r1, r2;
-    int n = 0;
-    if (disc < 0.0) return 0;
-    q = -0.5 * (B + (B >= 0.0 ? sqrt(disc) : -sqrt(disc)));
-    if (q == 0.0) return 0;             /* B == 0 and A*C == 0: g' constant or g' = A s^2 */
-    r1 = C / q;
-    r2 = A != 0.0 ? q / A : INFINITY;
-    if (r1 > 0.0 && r1 < 1.0) out[n++] = r1;
-    if (r2 > 0.0 && r2 < 1.0 && r2 == r2) out[n++] = r2;
-    if (n == 2 && out[0] > out[1]) { double t = out[0]; out[0] = out[1]; out[1] = t; }
-    return n;
-}
-
-static int differs(double g, int ref_inside) { return (g >= 0.0) != (ref_inside != 0); }
-
-/* Illinois regula falsi on [sa, sb] (g(sa) in the reference class, g(sb) not):
- * `steps` steps, or until the bracket is a few ulps wide when steps <= 0.
- * Halving the weight of a stale end keeps regula falsi from stalling; the
- * final estimate uses the true end values. */
-static double refine(const double k[4], double sa, double ga, double sb, double gb, int ref_inside,
-                     int steps)
-{
-    double wa = ga, wb = gb, s;
-    int side = 0, i, limit = steps > 0 ? steps : 200;
-    for (i = 0; i < limit; i++) {
-        double gs;
-        if (steps <= 0 && !(sb - sa > 4.0 * 2.2204460492503131e-16 * (sb > 1.0 ? sb : 1.0))) break;
-        s = wa != wb ? sa - wa * (sb - sa) / (wb - wa) : 0.5 * (sa + sb);
-        if (!(s > sa && s < sb)) s = 0.5 * (sa + sb);
-        gs = horner(k, s);
-        if (gs == 0.0) return s;
-        if (differs(gs, ref_inside)) {
-            sb = s; gb = wb = gs;
-            if (side == 1) wa *= 0.5;
-            side = 1;
-        } else {
-            sa = s; ga = wa = gs;
-            if (side == -1) wb *= 0.5;
-            side = -1;
-        }
+    if (sv->precision == ISOCAST_PRECISION_FLOAT) {
+        /* the isovalue is already subtracted in double: float only sees small numbers */
+        float gf[8], af[3], ef[3];
+        int i;
+        for (i = 0; i < 8; i++) gf[i] = (float)g[i];
+        for (i = 0; i < 3; i++) { af[i] = (float)a[i]; ef[i] = (float)e[i]; }
+        return solve_f(gf, af, ef, ref_inside, sv, hit);
     }
-    if (ga == 0.0) return sa;                  /* the class changes right after sa */
-    if (steps <= 0) return sb;                 /* the first point of the other class */
-    s = ga != gb ? sa - ga * (sb - sa) / (gb - ga) : 0.5 * (sa + sb);
-    return (s >= sa && s <= sb) ? s : sb;
-}
-
-int isocast__intersect_cell(const double g[8], const double a[3], const double e[3],
-                            int ref_inside, int steps, isocast__cell_hit *hit)
-{
-    double b[3], k[4], ex[2], s0, g0, s1, g1, gexit;
-    int n, i;
-    g0 = isocast__trilerp(g, a[0], a[1], a[2]);
-    if (differs(g0, ref_inside)) { hit->s = 0.0; hit->touch = 0; return 1; }  /* entered in the other class */
-    gexit = isocast__trilerp(g, e[0], e[1], e[2]);
-    for (i = 0; i < 3; i++) b[i] = e[i] - a[i];
-    cubic_along(g, a, b, k);
-    n = extrema(k, ex);
-    s0 = 0.0;
-    for (i = 0; i <= n; i++) {
-        s1 = i < n ? ex[i] : 1.0;
-        g1 = i < n ? horner(k, s1) : gexit;
-        if (differs(g1, ref_inside)) {
-            hit->s = refine(k, s0, g0, s1, g1, ref_inside, steps);
-            hit->touch = i < n && g1 == 0.0;
-            return 1;
-        }
-        s0 = s1;
-        g0 = g1;
-    }
-    return 0;
+    return solve_d(g, a, e, ref_inside, sv, hit);
 }
 
 void isocast__trilinear_gradient(const double c[8], double u, double v, double w, double grad[3])

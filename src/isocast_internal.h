@@ -265,9 +265,19 @@ void isocast__camera_ray(const isocast__camera *cam, double px, double py, doubl
  * local exit point e (in [0,1]^3, crossed coordinates snapped), finds the first
  * s in [0,1] at which the class of g(a + s (e - a)) differs from ref_inside.    */
 typedef struct isocast__cell_hit {
-    double s;          /* local parameter of the hit in [0,1] */
-    int    touch;      /* 1 if a tangency (no sign change) */
+    double   s;        /* local parameter of the hit in [0,1] */
+    int      touch;    /* 1 if a tangency (no sign change) */
+    uint32_t evals;    /* interpolant evaluations spent (a cost proxy) */
 } isocast__cell_hit;
+
+/* The intersection method, its step count and the evaluation precision. */
+typedef struct isocast__solver {
+    int method;        /* isocast_intersect_method */
+    int steps;         /* refinement steps; 0 = to a few ulps */
+    int precision;     /* isocast_precision */
+} isocast__solver;
+
+void isocast__solver_for_level(isocast__solver *sv, int level);
 
 /* Face-consistent trilinear evaluation: lerps along x, then y, then z. */
 static inline double isocast__trilerp(const double c[8], double u, double v, double w)
@@ -281,17 +291,15 @@ static inline double isocast__trilerp(const double c[8], double u, double v, dou
     return (1.0 - w) * y0 + w * y1;
 }
 
-/* Returns 1 and fills *hit when the class changes within the segment.
- * steps > 0: that many regula falsi steps after isolation (Marmitt et al.);
- * steps == 0: Illinois iterations until the bracket is a few ulps wide.      */
+/* Returns 1 and fills *hit when the class changes within the segment. */
 int isocast__intersect_cell(const double g[8], const double a[3], const double e[3],
-                            int ref_inside, int steps, isocast__cell_hit *hit);
+                            int ref_inside, const isocast__solver *sv, isocast__cell_hit *hit);
 /* Gradient of the trilinear interpolant of c at local (u,v,w). */
 void isocast__trilinear_gradient(const double c[8], double u, double v, double w, double grad[3]);
 
 /* ---- traverse.c -------------------------------------------------------------------- */
 typedef struct isocast__counters {
-    uint64_t rays, steps, cells, hits, misses;
+    uint64_t rays, steps, cells, hits, misses, evals;
 } isocast__counters;
 
 typedef struct isocast__ray {
@@ -314,7 +322,7 @@ typedef struct isocast__trace_ctx {
     const isocast_index *index;
     double   iso;
     isocast__iso_codes codes;
-    int      refine_steps;        /* see isocast__intersect_cell */
+    isocast__solver solver;
     isocast__counters *count;
 } isocast__trace_ctx;
 

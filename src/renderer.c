@@ -24,6 +24,7 @@ typedef struct settings {
     int32_t projection, normal_method;
     double  surface[3], background[3], ambient;
     int32_t k, packet, adaptive, curve, schedule;
+    int32_t method, steps, precision;
 } settings;
 
 enum { STATE_IDLE = 0, STATE_RUNNING = 1, STATE_DELIVERING = 2 };
@@ -93,6 +94,9 @@ static void default_settings(settings *s, const isocast_index *x)
     s->ortho_height = 1.0;
     s->projection = ISOCAST_PROJECTION_PERSPECTIVE;
     s->normal_method = ISOCAST_NORMAL_CENTRAL;
+    s->method = ISOCAST_INTERSECT_MARMITT;
+    s->steps = 2;
+    s->precision = ISOCAST_PRECISION_FLOAT;
     s->surface[0] = 0.9; s->surface[1] = 0.85; s->surface[2] = 0.75;
     s->ambient = 0.1;
 }
@@ -228,7 +232,9 @@ static void trace_ctx_init(const isocast_renderer *r, isocast__trace_ctx *ctx, t
     ctx->index = r->index;
     ctx->iso = r->frame.iso;
     ctx->codes = isocast__iso_to_codes(r->index, r->frame.iso);
-    ctx->refine_steps = 2;
+    ctx->solver.method = r->frame.method;
+    ctx->solver.steps = r->frame.steps;
+    ctx->solver.precision = r->frame.precision;
     ctx->count = &slot->count;
 }
 
@@ -400,6 +406,7 @@ static void collect_stats(isocast_renderer *r, uint32_t threads)
         fs->miss_after_partial += t->hybrid.miss_after_partial;
         fs->miss_after_full += t->hybrid.miss_after_full;
         fs->resumed += t->hybrid.resumed;
+        fs->evaluations += t->count.evals;
     }
 }
 
@@ -592,6 +599,31 @@ isocast_status isocast_renderer_set_int(isocast_renderer *r, isocast_param p, in
             st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "curve %d is unknown", value);
         else s->curve = value;
         break;
+    case ISOCAST_PARAM_ACCURACY:
+        if (value < ISOCAST_ACCURACY_FAST || value > ISOCAST_ACCURACY_EXACT)
+            st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "accuracy level %d is unknown", value);
+        else {
+            isocast__solver sv;
+            isocast__solver_for_level(&sv, value);
+            s->method = sv.method;
+            s->steps = sv.steps;
+        }
+        break;
+    case ISOCAST_PARAM_INTERSECT_METHOD:
+        if (value < ISOCAST_INTERSECT_LINEAR || value > ISOCAST_INTERSECT_MARMITT)
+            st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "intersection method %d is unknown", value);
+        else s->method = value;
+        break;
+    case ISOCAST_PARAM_INTERSECT_STEPS:
+        if (value < 0 || value > 64)
+            st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "steps %d: use 0..64", value);
+        else s->steps = value;
+        break;
+    case ISOCAST_PARAM_PRECISION:
+        if (value != ISOCAST_PRECISION_FLOAT && value != ISOCAST_PRECISION_DOUBLE)
+            st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "precision %d is unknown", value);
+        else s->precision = value;
+        break;
     case ISOCAST_PARAM_SCHEDULE:
         if (value < ISOCAST_SCHEDULE_GROUPS || value > ISOCAST_SCHEDULE_DYNAMIC)
             st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "schedule %d is unknown", value);
@@ -603,7 +635,7 @@ isocast_status isocast_renderer_set_int(isocast_renderer *r, isocast_param p, in
         else s->projection = value;
         break;
     case ISOCAST_PARAM_NORMAL_METHOD:
-        if (value < ISOCAST_NORMAL_CENTRAL || value > ISOCAST_NORMAL_ANALYTIC)
+        if (value < ISOCAST_NORMAL_CENTRAL || value > ISOCAST_NORMAL_INTERP_CD)
             st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "normal method %d is unknown", value);
         else s->normal_method = value;
         break;
@@ -705,6 +737,14 @@ isocast_status isocast_renderer_get_int(isocast_renderer *r, isocast_param p, in
     case ISOCAST_PARAM_HYBRID_ADAPTIVE:   *out = s->adaptive; break;
     case ISOCAST_PARAM_TILE_CURVE:        *out = s->curve; break;
     case ISOCAST_PARAM_SCHEDULE:          *out = s->schedule; break;
+    case ISOCAST_PARAM_INTERSECT_METHOD:  *out = s->method; break;
+    case ISOCAST_PARAM_INTERSECT_STEPS:   *out = s->steps; break;
+    case ISOCAST_PARAM_PRECISION:         *out = s->precision; break;
+    case ISOCAST_PARAM_ACCURACY:
+        *out = s->method == ISOCAST_INTERSECT_NEUBAUER && s->steps == 1 ? ISOCAST_ACCURACY_FAST
+             : s->method == ISOCAST_INTERSECT_MARMITT && s->steps == 0 ? ISOCAST_ACCURACY_EXACT
+             : s->method == ISOCAST_INTERSECT_MARMITT && s->steps == 2 ? ISOCAST_ACCURACY_BALANCED : 0;
+        break;
     case ISOCAST_PARAM_CAMERA_PROJECTION: *out = s->projection; break;
     case ISOCAST_PARAM_NORMAL_METHOD:     *out = s->normal_method; break;
     default: st = wrong_type(p, "int");

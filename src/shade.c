@@ -39,6 +39,42 @@ static int differences(const isocast_index *x, const double p[3], double h, int 
     return 1;
 }
 
+/* Sample (x,y,z) clamped to the volume. */
+static double sample_clamped(const isocast_index *x, int64_t i, int64_t j, int64_t k)
+{
+    const isocast__samples *s = x->samples;
+    if (i < 0) i = 0;
+    if (j < 0) j = 0;
+    if (k < 0) k = 0;
+    if (i >= (int64_t)s->n[0]) i = (int64_t)s->n[0] - 1;
+    if (j >= (int64_t)s->n[1]) j = (int64_t)s->n[1] - 1;
+    if (k >= (int64_t)s->n[2]) k = (int64_t)s->n[2] - 1;
+    return isocast__load(s, isocast__sample_offset(s, (uint32_t)i, (uint32_t)j, (uint32_t)k));
+}
+
+/* Central differences at the hit cell's 8 vertices (one-sided at the volume's
+ * border), trilinearly interpolated at the hit. */
+static int vertex_differences(const isocast_index *x, const isocast__hit *hit, double grad[3])
+{
+    double g[3][8];
+    int v, a;
+    for (v = 0; v < 8; v++) {
+        int64_t p[3];
+        for (a = 0; a < 3; a++) p[a] = (int64_t)hit->cell[a] + ((v >> a) & 1);
+        for (a = 0; a < 3; a++) {
+            int64_t lo[3] = {p[0], p[1], p[2]}, hi[3] = {p[0], p[1], p[2]};
+            double h;
+            lo[a] = p[a] > 0 ? p[a] - 1 : 0;
+            hi[a] = p[a] + 1 < (int64_t)x->samples->n[a] ? p[a] + 1 : p[a];
+            h = (double)(hi[a] - lo[a]);
+            g[a][v] = h > 0.0 ? (sample_clamped(x, hi[0], hi[1], hi[2]) - sample_clamped(x, lo[0], lo[1], lo[2])) / h : 0.0;
+            if (!isfinite(g[a][v])) return 0;
+        }
+    }
+    for (a = 0; a < 3; a++) grad[a] = isocast__trilerp(g[a], hit->local[0], hit->local[1], hit->local[2]);
+    return 1;
+}
+
 void isocast__hit_normal(const isocast_index *x, double iso, int method, const isocast__hit *hit,
                          const double dir[3], float n_out[3])
 {
@@ -49,6 +85,7 @@ void isocast__hit_normal(const isocast_index *x, double iso, int method, const i
     for (a = 0; a < 3; a++) p[a] = (double)hit->cell[a] + hit->local[a];
     if (method == ISOCAST_NORMAL_CENTRAL) ok = differences(x, p, 0.5, 0, g);
     else if (method == ISOCAST_NORMAL_FORWARD) ok = differences(x, p, 1.0, 1, g);
+    else if (method == ISOCAST_NORMAL_INTERP_CD) ok = vertex_differences(x, hit, g);
     if (!ok) isocast__trilinear_gradient(hit->g, hit->local[0], hit->local[1], hit->local[2], g);
     /* Index-space gradient to world space: d/dworld = d/dindex / spacing. */
     for (a = 0; a < 3; a++) g[a] /= sp[a];

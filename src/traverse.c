@@ -115,7 +115,11 @@ static int trace_cell(const isocast__trace_ctx *ctx, const isocast__ray *ray, co
     fprintf(stderr, "cell %u %u %u  t [%.9g %.9g]  a (%.6g %.6g %.6g) e (%.6g %.6g %.6g) g0 %.6g g1 %.6g\n", cell[0], cell[1], cell[2], ta, tb,
             a[0], a[1], a[2], e[0], e[1], e[2], isocast__trilerp(g, a[0], a[1], a[2]), isocast__trilerp(g, e[0], e[1], e[2]));
 #endif
-    if (!isocast__intersect_cell(g, a, e, ray->ref_inside, ctx->refine_steps, &ch)) return 0;
+    if (!isocast__intersect_cell(g, a, e, ray->ref_inside, &ctx->solver, &ch)) {
+        ctx->count->evals += ch.evals;
+        return 0;
+    }
+    ctx->count->evals += ch.evals;
     hit->t = ta + ch.s * (tb - ta);
     for (i = 0; i < 3; i++) {
         hit->cell[i] = cell[i];

@@ -27,7 +27,9 @@ static void tracer_init(tracer *t, isocast_volume *v, uint32_t block, double iso
     t->ctx.index = t->x;
     t->ctx.iso = iso;
     t->ctx.codes = isocast__iso_to_codes(t->x, iso);
-    t->ctx.refine_steps = steps;
+    t->ctx.solver.method = ISOCAST_INTERSECT_MARMITT;
+    t->ctx.solver.steps = steps;
+    t->ctx.solver.precision = ISOCAST_PRECISION_DOUBLE;
     t->ctx.count = &t->count;
 }
 

@@ -325,7 +325,13 @@ typedef enum isocast_param {
     ISOCAST_PARAM_NORMAL_METHOD     = 40, /* int, isocast_normal_method            */
     ISOCAST_PARAM_SURFACE_COLOR     = 41, /* vec3, linear 0..1, default (0.9,0.85,0.75) */
     ISOCAST_PARAM_BACKGROUND_COLOR  = 42, /* vec3, 0..1, default (0,0,0), alpha 0   */
-    ISOCAST_PARAM_AMBIENT           = 43  /* float, 0..1, default 0.1              */
+    ISOCAST_PARAM_AMBIENT           = 43, /* float, 0..1, default 0.1              */
+    ISOCAST_PARAM_ACCURACY          = 44, /* int, isocast_accuracy: sets METHOD and
+                                             STEPS; default BALANCED               */
+    ISOCAST_PARAM_INTERSECT_METHOD  = 45, /* int, isocast_intersect_method          */
+    ISOCAST_PARAM_INTERSECT_STEPS   = 46, /* int, 0..64: refinement steps; 0 = until
+                                             the bracket is a few ulps wide        */
+    ISOCAST_PARAM_PRECISION         = 47  /* int, isocast_precision, default FLOAT  */
 } isocast_param;
 
 typedef enum isocast_render_mode {
@@ -350,10 +356,34 @@ typedef enum isocast_projection {
 } isocast_projection;
 
 typedef enum isocast_normal_method {
-    ISOCAST_NORMAL_CENTRAL  = 1, /* central differences of the interpolant, h = 1/2 */
-    ISOCAST_NORMAL_FORWARD  = 2, /* forward differences of the interpolant, h = 1 (the paper) */
-    ISOCAST_NORMAL_ANALYTIC = 3  /* gradient of the trilinear interpolant in the hit cell */
+    ISOCAST_NORMAL_CENTRAL   = 1, /* central differences of the interpolant, h = 1/2 */
+    ISOCAST_NORMAL_FORWARD   = 2, /* forward differences of the interpolant, h = 1 (the paper) */
+    ISOCAST_NORMAL_ANALYTIC  = 3, /* gradient of the trilinear interpolant in the hit cell */
+    ISOCAST_NORMAL_INTERP_CD = 4  /* central differences at the cell's vertices, interpolated */
 } isocast_normal_method;
+
+/* Named accuracy levels (see docs/accuracy.md for what each costs and misses):
+ * FAST = Neubauer with 1 step (misses two crossings in one cell),
+ * BALANCED = Marmitt extrema isolation + 2 regula falsi steps,
+ * EXACT = isolation iterated until the bracket is a few ulps wide.           */
+typedef enum isocast_accuracy {
+    ISOCAST_ACCURACY_FAST     = 1,
+    ISOCAST_ACCURACY_BALANCED = 2,
+    ISOCAST_ACCURACY_EXACT    = 3
+} isocast_accuracy;
+
+typedef enum isocast_intersect_method {
+    ISOCAST_INTERSECT_LINEAR   = 1, /* secant between the cell's entry and exit values */
+    ISOCAST_INTERSECT_NEUBAUER = 2, /* repeated linear interpolation, STEPS times        */
+    ISOCAST_INTERSECT_MARMITT  = 3  /* extrema isolation, then STEPS regula falsi steps  */
+} isocast_intersect_method;
+
+/* The solve runs in float after the isovalue is subtracted from the corners
+ * in double (FLOAT, the default), or entirely in double (DOUBLE).            */
+typedef enum isocast_precision {
+    ISOCAST_PRECISION_FLOAT  = 1,
+    ISOCAST_PRECISION_DOUBLE = 2
+} isocast_precision;
 
 /* Unknown parameter or wrong type: ISOCAST_ERR_UNSUPPORTED.  Out of range:
  * ISOCAST_ERR_INVALID_ARGUMENT.  Values are staged; isocast_renderer_render()
@@ -404,6 +434,7 @@ typedef struct isocast_frame_stats {
     double   time_schedule_ms;   /* tile weights and grouping                */
     double   time_phase2_ms;     /* ray casting and shading                  */
     double   time_total_ms;      /* render() to the DONE event               */
+    uint64_t evaluations;        /* interpolant evaluations in cell solves   */
 } isocast_frame_stats;
 
 typedef struct isocast_thread_stats {
