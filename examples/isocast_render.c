@@ -37,7 +37,21 @@ static const name_value gen_names[] = {
     {"turbulence", ISOCAST_GEN_TURBULENCE}, {NULL, 0}};
 static const name_value normal_names[] = {
     {"central", ISOCAST_NORMAL_CENTRAL}, {"forward", ISOCAST_NORMAL_FORWARD},
-    {"analytic", ISOCAST_NORMAL_ANALYTIC}, {NULL, 0}};
+    {"analytic", ISOCAST_NORMAL_ANALYTIC}, {"interp-cd", ISOCAST_NORMAL_INTERP_CD}, {NULL, 0}};
+static const name_value accuracy_names[] = {
+    {"fast", ISOCAST_ACCURACY_FAST}, {"balanced", ISOCAST_ACCURACY_BALANCED},
+    {"exact", ISOCAST_ACCURACY_EXACT}, {NULL, 0}};
+static const name_value method_names[] = {
+    {"linear", ISOCAST_INTERSECT_LINEAR}, {"neubauer", ISOCAST_INTERSECT_NEUBAUER},
+    {"marmitt", ISOCAST_INTERSECT_MARMITT}, {NULL, 0}};
+static const name_value precision_names[] = {
+    {"float", ISOCAST_PRECISION_FLOAT}, {"double", ISOCAST_PRECISION_DOUBLE}, {NULL, 0}};
+static const name_value schedule_names[] = {
+    {"groups", ISOCAST_SCHEDULE_GROUPS}, {"static", ISOCAST_SCHEDULE_STATIC},
+    {"dynamic", ISOCAST_SCHEDULE_DYNAMIC}, {NULL, 0}};
+static const name_value curve_names[] = {
+    {"morton", ISOCAST_CURVE_MORTON}, {"hilbert", ISOCAST_CURVE_HILBERT}, {NULL, 0}};
+static const name_value packet_names[] = {{"1", 1}, {"2", 2}, {"4", 4}, {NULL, 0}};
 /* Render modes: a new mode of the library is one line here. */
 static const name_value mode_names[] = {
     {"standard", ISOCAST_MODE_STANDARD}, {"hybrid", ISOCAST_MODE_HYBRID}, {NULL, 0}};
@@ -72,6 +86,8 @@ typedef struct options {
 
     double iso;        int has_iso;
     int width, height, threads, block, tile, normal, mode;
+    int k, packet, adaptive, has_adaptive, accuracy, method, steps, has_steps, precision;
+    int schedule, has_schedule, curve, has_curve;
 
     float phi, theta;  int has_view;
     float zoom;        int has_zoom;        /* --zoom, or the far|close word */
@@ -336,6 +352,15 @@ static int opt_block(options *o, const char *a)   { return parse_name("--block",
 static int opt_tile(options *o, const char *a)    { return parse_name("--tile", tile_names, a, &o->tile); }
 static int opt_normal(options *o, const char *a)  { return parse_name("--normal", normal_names, a, &o->normal); }
 static int opt_mode(options *o, const char *a)    { return parse_name("--mode", mode_names, a, &o->mode); }
+static int opt_k(options *o, const char *a)       { return parse_int_opt("--k", a, 1, 1024, &o->k); }
+static int opt_packet(options *o, const char *a)  { return parse_name("--packet", packet_names, a, &o->packet); }
+static int opt_adaptive(options *o, const char *a) { o->has_adaptive = 1; return parse_int_opt("--adaptive", a, 0, 1, &o->adaptive); }
+static int opt_accuracy(options *o, const char *a) { return parse_name("--accuracy", accuracy_names, a, &o->accuracy); }
+static int opt_method(options *o, const char *a)  { return parse_name("--method", method_names, a, &o->method); }
+static int opt_steps(options *o, const char *a)   { o->has_steps = 1; return parse_int_opt("--steps", a, 0, 64, &o->steps); }
+static int opt_precision(options *o, const char *a) { return parse_name("--precision", precision_names, a, &o->precision); }
+static int opt_schedule(options *o, const char *a) { o->has_schedule = 1; return parse_name("--schedule", schedule_names, a, &o->schedule); }
+static int opt_curve(options *o, const char *a)   { o->has_curve = 1; return parse_name("--curve", curve_names, a, &o->curve); }
 static int opt_output(options *o, const char *a)  { o->output = a; return 0; }
 static int opt_depth_png(options *o, const char *a) { o->depth_png = a; return 0; }
 static int opt_depth_raw(options *o, const char *a) { o->depth_raw = a; return 0; }
@@ -376,7 +401,16 @@ static const option_def option_table[] = {
     {"block", 0, "B", opt_block, block_names, "index block edge in cells (default 4)"},
     {"tile", 0, "T", opt_tile, tile_names, "tile edge in pixels (default: the mode's)"},
     {"normal", 0, "METHOD", opt_normal, normal_names, "surface normals (default central)"},
-    {"mode", 0, "MODE", opt_mode, mode_names, "render mode (default standard)"},
+    {"mode", 0, "MODE", opt_mode, mode_names, "render mode (default: the library's)"},
+    {"k", 0, "K", opt_k, NULL, "hybrid: blocks per packet list (default 16)"},
+    {"packet", 0, "P", opt_packet, packet_names, "hybrid: packet edge in pixels (default 2)"},
+    {"adaptive", 0, "0|1", opt_adaptive, NULL, "hybrid: adaptive block size (default 1)"},
+    {"schedule", 0, "NAME", opt_schedule, schedule_names, "hybrid Phase II work sharing (default groups)"},
+    {"curve", 0, "NAME", opt_curve, curve_names, "hybrid tile order (default morton)"},
+    {"accuracy", 0, "LEVEL", opt_accuracy, accuracy_names, "intersection accuracy level (default balanced)"},
+    {"method", 0, "NAME", opt_method, method_names, "intersection method (experts; after --accuracy)"},
+    {"steps", 0, "N", opt_steps, NULL, "refinement steps of --method (0: to a few ulps)"},
+    {"precision", 0, "NAME", opt_precision, precision_names, "cell solve precision (default float)"},
     {NULL, 0, NULL, NULL, NULL, "View (default: --view 60,30,far)"},
     {"view", 0, "PHI,THETA[,D]", opt_view, NULL,
      "paper view: zenith PHI, azimuth THETA (degrees); D far (zoom 1) or close (zoom 4)"},
@@ -559,6 +593,15 @@ static int setup_renderer(const options *o, isocast_renderer *r)
         (o->mode && failed(isocast_renderer_set_int(r, ISOCAST_PARAM_RENDER_MODE, o->mode), "--mode")) ||
         (o->tile && failed(isocast_renderer_set_int(r, ISOCAST_PARAM_TILE_SIZE, o->tile), "--tile")) ||
         (o->normal && failed(isocast_renderer_set_int(r, ISOCAST_PARAM_NORMAL_METHOD, o->normal), "--normal")) ||
+        (o->k && failed(isocast_renderer_set_int(r, ISOCAST_PARAM_HYBRID_K, o->k), "--k")) ||
+        (o->packet && failed(isocast_renderer_set_int(r, ISOCAST_PARAM_HYBRID_PACKET, o->packet), "--packet")) ||
+        (o->has_adaptive && failed(isocast_renderer_set_int(r, ISOCAST_PARAM_HYBRID_ADAPTIVE, o->adaptive), "--adaptive")) ||
+        (o->has_schedule && failed(isocast_renderer_set_int(r, ISOCAST_PARAM_SCHEDULE, o->schedule), "--schedule")) ||
+        (o->has_curve && failed(isocast_renderer_set_int(r, ISOCAST_PARAM_TILE_CURVE, o->curve), "--curve")) ||
+        (o->accuracy && failed(isocast_renderer_set_int(r, ISOCAST_PARAM_ACCURACY, o->accuracy), "--accuracy")) ||
+        (o->method && failed(isocast_renderer_set_int(r, ISOCAST_PARAM_INTERSECT_METHOD, o->method), "--method")) ||
+        (o->has_steps && failed(isocast_renderer_set_int(r, ISOCAST_PARAM_INTERSECT_STEPS, o->steps), "--steps")) ||
+        (o->precision && failed(isocast_renderer_set_int(r, ISOCAST_PARAM_PRECISION, o->precision), "--precision")) ||
         (o->has_iso && failed(isocast_renderer_set_double(r, ISOCAST_PARAM_ISOVALUE, o->iso), "--iso")))
         return 1;
 
@@ -684,7 +727,7 @@ static const stat_field frame_fields[] = {
     FS_U64(rays_cast), FS_U64(traversal_steps), FS_U64(cells_tested), FS_U64(hits), FS_U64(misses),
     FS_U64(bono_nodes_visited), FS_U64(blocks_projected), FS_U64(lists_empty), FS_U64(lists_partial),
     FS_U64(lists_full), FS_U64(miss_after_partial), FS_U64(miss_after_full), FS_U64(resumed),
-    FS_MS(time_phase1_ms), FS_MS(time_schedule_ms), FS_MS(time_phase2_ms), FS_MS(time_total_ms)};
+    FS_MS(time_phase1_ms), FS_MS(time_schedule_ms), FS_MS(time_phase2_ms), FS_MS(time_total_ms), FS_U64(evaluations)};
 #define TS_U64(f) {#f, offsetof(isocast_thread_stats, f), 'u'}
 #define TS_MS(f)  {#f, offsetof(isocast_thread_stats, f), 'd'}
 static const stat_field thread_fields[] = {
