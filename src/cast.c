@@ -21,8 +21,8 @@ int isocast__cast_list(const isocast__trace_ctx *ctx, const isocast__ray *ray, c
         double ta, tb;
         isocast__entry_box(x, id, sub - 1, lo, hi);
         if (!isocast__ray_box(ray, lo, hi, &ta, &tb)) continue;
-        if (sub == 0 ? isocast__trace_block(ctx, ray, id, ta, tb, hit)
-                     : isocast__trace_sub(ctx, ray, id, sub - 1, ta, tb, hit))
+        if (sub == 0 ? isocast__trace_block(ctx, ray, id, lo, ta, tb, hit)
+                     : isocast__trace_sub(ctx, ray, id, sub - 1, lo, ta, tb, hit))
             return 1;
         t_last = tb;
     }

@@ -332,19 +332,21 @@ int isocast__ray_setup(const isocast__trace_ctx *ctx, const double org[3], const
                        double tmin, double tmax, isocast__ray *ray);
 /* One block's octree and cells over [t0, t1] (its slab interval). */
 int isocast__trace_block(const isocast__trace_ctx *ctx, const isocast__ray *ray, uint64_t id,
-                         double t0, double t1, isocast__hit *hit);
+                         const uint32_t origin[3], double t0, double t1, isocast__hit *hit);
 /* The standard method: BONO tree, block octrees, cells, front to back. */
 int isocast__trace_standard(const isocast__trace_ctx *ctx, const isocast__ray *ray, isocast__hit *hit);
 
 /* Slab interval of the index-space box [lo, hi] (cells) within [ray->t0, ray->t1];
  * the same plane formula as the subdivision, so the result is bit-identical. */
 int isocast__ray_box(const isocast__ray *ray, const uint32_t lo[3], const uint32_t hi[3], double *ta, double *tb);
-/* A half-size child (octant oct) of a block: a 4^3 node (B = 8) or a 2^3 leaf (B = 4). */
+/* A half-size child (octant oct, origin in cells) of a block: a 4^3 node (B = 8)
+ * or a 2^3 leaf (B = 4). */
 int isocast__trace_sub(const isocast__trace_ctx *ctx, const isocast__ray *ray, uint64_t id, int oct,
-                       double t0, double t1, isocast__hit *hit);
+                       const uint32_t origin[3], double t0, double t1, isocast__hit *hit);
 /* The standard traversal restricted to [t_start, ray->t1]: how a full list resumes. */
 int isocast__trace_from(const isocast__trace_ctx *ctx, const isocast__ray *ray, double t_start, isocast__hit *hit);
-/* Box of a block, or of its half-size child oct (oct < 0: the whole block), clipped to the cells. */
+/* Box of a block, or of its half-size child oct (oct < 0: the whole block),
+ * clipped to the cells; lo is the unclipped origin for every listed entry. */
 void isocast__entry_box(const isocast_index *x, uint64_t id, int oct, uint32_t lo[3], uint32_t hi[3]);
 
 /* ---- lists.c: Phase I of the hybrid method ----------------------------------------

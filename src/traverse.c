@@ -175,20 +175,15 @@ static int trace_quad(const isocast__trace_ctx *ctx, const isocast__ray *ray, co
 }
 
 int isocast__trace_block(const isocast__trace_ctx *ctx, const isocast__ray *ray, uint64_t id,
-                         double t0, double t1, isocast__hit *hit)
+                         const uint32_t c[3], double t0, double t1, isocast__hit *hit)
 {
     static const int has[3] = {1, 1, 1};
     const isocast_index *x = ctx->index;
     const uint8_t *nib = x->block_nibbles + id * x->nodes_per_block;
     isocast__iso_nibbles in = isocast__iso_to_nibbles(x->block_range[id], ctx->codes);
-    uint32_t c[3];
-    uint64_t rest = id;
     double plane[3];
     seg s[4];
     int n, i, a;
-    c[0] = (uint32_t)(rest % x->nb[0]) * x->block; rest /= x->nb[0];
-    c[1] = (uint32_t)(rest % x->nb[1]) * x->block; rest /= x->nb[1];
-    c[2] = (uint32_t)rest * x->block;
     if (x->block == 4) {
         ctx->count->steps++;
         for (a = 0; a < 3; a++) plane[a] = (double)c[a] + 2.0;
@@ -232,11 +227,15 @@ static int trace_node(const isocast__trace_ctx *ctx, const isocast__ray *ray, ui
         int oct = s[i].oct;
         if (!(nd->mask & (1u << oct))) continue;
         if (nd->first == ISOCAST__BLOCK_CHILDREN) {
-            uint64_t id = isocast__block_id(x, nd->org[0] + (uint32_t)(oct & 1),
-                                            nd->org[1] + (uint32_t)((oct >> 1) & 1),
-                                            nd->org[2] + (uint32_t)((oct >> 2) & 1));
+            uint32_t b[3], c[3];
+            uint64_t id;
+            for (a = 0; a < 3; a++) {
+                b[a] = nd->org[a] + (uint32_t)((oct >> a) & 1);
+                c[a] = b[a] * x->block;
+            }
+            id = isocast__block_id(x, b[0], b[1], b[2]);
             if (isocast__range_hits(x->block_range[id], ctx->codes) &&
-                isocast__trace_block(ctx, ray, id, s[i].ta, s[i].tb, hit))
+                isocast__trace_block(ctx, ray, id, c, s[i].ta, s[i].tb, hit))
                 return 1;
         } else {
             uint32_t ci = nd->first + popcount8[nd->mask & ((1u << oct) - 1u)];
@@ -356,16 +355,13 @@ int isocast__ray_box(const isocast__ray *ray, const uint32_t lo[3], const uint32
 }
 
 int isocast__trace_sub(const isocast__trace_ctx *ctx, const isocast__ray *ray, uint64_t id, int oct,
-                       double t0, double t1, isocast__hit *hit)
+                       const uint32_t c[3], double t0, double t1, isocast__hit *hit)
 {
     const isocast_index *x = ctx->index;
     const uint8_t *nib = x->block_nibbles + id * x->nodes_per_block;
-    isocast__iso_nibbles in = isocast__iso_to_nibbles(x->block_range[id], ctx->codes);
-    uint32_t lo[3], hi[3];
-    isocast__entry_box(x, id, oct, lo, hi);
-    if (x->block == 4) return trace_leaf(ctx, ray, lo, t0, t1, hit);
-    /* lo is the unclipped origin here: half-size children start inside the domain when listed */
-    return trace_quad(ctx, ray, lo, nib + 8 + 8 * oct, in, t0, t1, hit);
+    if (x->block == 4) return trace_leaf(ctx, ray, c, t0, t1, hit);
+    return trace_quad(ctx, ray, c, nib + 8 + 8 * oct, isocast__iso_to_nibbles(x->block_range[id], ctx->codes),
+                      t0, t1, hit);
 }
 
 int isocast__trace_from(const isocast__trace_ctx *ctx, const isocast__ray *ray, double t_start, isocast__hit *hit)
