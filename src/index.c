@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define ISOCAST__INDEX_DESC_V1_SIZE sizeof(isocast_index_desc)  /* frozen at release */
+#define ISOCAST__INDEX_DESC_V1_SIZE offsetof(isocast_index_desc, reserved)  /* the first layout: reserved words are optional; frozen */
 
 static void index_free(isocast_index *x)
 {

@@ -12,7 +12,7 @@
 /* Size of the first published isocast_raw_desc (104 on LP64).  Frozen at
  * release: once a field is appended, replace sizeof by that literal so that
  * callers built against 0.1 keep working.                                  */
-#define ISOCAST__RAW_DESC_V1_SIZE sizeof(isocast_raw_desc)
+#define ISOCAST__RAW_DESC_V1_SIZE offsetof(isocast_raw_desc, reserved)  /* the first layout: reserved words are optional; frozen */
 
 /* Samples are read in chunks of whole rows of about this many bytes.  Not a
  * z-slice: one slice can be 65535^2 doubles (32 GiB), a row is <= 512 KiB.  */

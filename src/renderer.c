@@ -49,6 +49,10 @@ struct isocast_renderer {
     int               state;
     uint64_t          next_id, current_id, last_done_id;
     isocast_status    last_status;
+    /* statuses of the last frames, so wait() on an older frame tells the truth */
+#define ISOCAST__STATUS_RING 64
+    uint64_t          ring_id[ISOCAST__STATUS_RING];
+    isocast_status    ring_status[ISOCAST__STATUS_RING];
     int               fb_valid;
     int               cancel;       /* atomic */
     isocast_frame_fn  fn;
@@ -120,7 +124,7 @@ static void orbit(settings *s, const isocast_volume *v, double phi_deg, double t
     for (a = 0; a < 3; a++) s->target[a] = c[a];
     s->up[0] = 0.0; s->up[1] = 0.0; s->up[2] = 1.0;
     if (fabs(sin(ph)) < 1e-6) { s->up[1] = 1.0; s->up[2] = 0.0; }
-    s->fovy = 2.0 * atan(tan(0.5 * 30.0 * deg) / zoom) / deg;
+    s->fovy = zoom == 1.0 ? 30.0 : 2.0 * atan(tan(0.5 * 30.0 * deg) / zoom) / deg;
     s->projection = ISOCAST_PROJECTION_PERSPECTIVE;
 }
 
@@ -413,7 +417,7 @@ static void collect_stats(isocast_renderer *r, uint32_t threads)
     }
 }
 
-static void run_frame(isocast_renderer *r)
+static isocast_status run_frame(isocast_renderer *r)
 {
     isocast_status st = prepare_frame(r);
     uint32_t threads = r->pool ? isocast__pool_size(r->pool) : 0;
@@ -447,8 +451,21 @@ static void run_frame(isocast_renderer *r)
     emit(r, ISOCAST_FRAME_DONE, st);
     pthread_mutex_lock(&r->lock);
     r->state = STATE_IDLE;
-    r->last_done_id = r->current_id;
+    pthread_mutex_unlock(&r->lock);
+    return st;
+}
+
+/* Ends frame `id`: drops the frame's reference, then publishes the status and
+ * wakes the waiters.  In this order a caller that releases its last reference
+ * after wait() tears the renderer down on its own thread, not on ours. */
+static void finish_frame(isocast_renderer *r, uint64_t id, isocast_status st)
+{
+    isocast_renderer_release(r);
+    pthread_mutex_lock(&r->lock);
+    r->last_done_id = id;
     r->last_status = st;
+    r->ring_id[id % ISOCAST__STATUS_RING] = id;
+    r->ring_status[id % ISOCAST__STATUS_RING] = st;
     pthread_cond_broadcast(&r->done);
     pthread_mutex_unlock(&r->lock);
 }
@@ -473,12 +490,15 @@ static void *coordinator_main(void *p)
     int self;
     pthread_mutex_lock(&r->lock);
     for (;;) {
+        uint64_t id;
+        isocast_status st;
         while (!r->shutdown && !r->request) pthread_cond_wait(&r->wake, &r->lock);
         if (r->shutdown) break;
         r->request = 0;
+        id = r->current_id;
         pthread_mutex_unlock(&r->lock);
-        run_frame(r);
-        isocast_renderer_release(r);            /* the frame's reference; may end the renderer */
+        st = run_frame(r);
+        finish_frame(r, id, st);                /* may end the renderer (self_destroy) */
         pthread_mutex_lock(&r->lock);
     }
     self = r->self_destroy;
@@ -881,7 +901,12 @@ isocast_status isocast_renderer_wait(isocast_renderer *r, uint64_t frame_id, int
                                  (unsigned long long)frame_id);
         }
     }
-    st = frame_id == r->last_done_id ? r->last_status : ISOCAST_OK;
+    if (r->ring_id[frame_id % ISOCAST__STATUS_RING] != frame_id) {
+        pthread_mutex_unlock(&r->lock);
+        return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "frame %llu is too old: the statuses of the last %d frames are kept",
+                             (unsigned long long)frame_id, ISOCAST__STATUS_RING);
+    }
+    st = r->ring_status[frame_id % ISOCAST__STATUS_RING];
     pthread_mutex_unlock(&r->lock);
     if (st == ISOCAST_ERR_CANCELLED)
         return isocast__fail(st, "frame %llu was cancelled", (unsigned long long)frame_id);

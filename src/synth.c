@@ -31,11 +31,10 @@
 #  define M_PI 3.14159265358979323846
 #endif
 
-/* Size of the first published isocast_generator_desc: it ends after
- * reserved[3] (104 bytes on LP64).  Frozen at release: fields appended later
- * do not change it.                                                          */
-#define ISOCAST__GENERATOR_DESC_V1_SIZE \
-    (offsetof(isocast_generator_desc, reserved) + 3u * sizeof(uint64_t))
+/* Size of the first isocast_generator_desc layout: everything before the
+ * reserved words, which are optional.  Frozen: fields appended later do not
+ * change it.                                                                 */
+#define ISOCAST__GENERATOR_DESC_V1_SIZE offsetof(isocast_generator_desc, reserved32)
 
 #define SYNTH_DEFAULT_DIM 64u
 #define SYNTH_MAX_THREADS 256u

@@ -5,7 +5,7 @@
 #include <string.h>
 
 /* Size of the first published isocast_volume_desc (LP64).  Frozen at release. */
-#define ISOCAST__VOLUME_DESC_V1_SIZE 112u
+#define ISOCAST__VOLUME_DESC_V1_SIZE offsetof(isocast_volume_desc, reserved)  /* the first layout: reserved words are optional; frozen */
 #define ISOCAST__VOLUME_INFO_V1_SIZE sizeof(isocast_volume_info)
 
 /* The largest volume accepted: 2^40 samples (a TB of u8) and 65535 per axis keep

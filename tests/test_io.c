@@ -324,7 +324,7 @@ static void test_raw_errors(void **state)
     check_failure(st, ISOCAST_ERR_INVALID_ARGUMENT, v, NULL);
     bad = d; bad.path = NULL;             raw_expect(&bad, ISOCAST_ERR_INVALID_ARGUMENT, "path");
     bad = d; bad.size = 0;                raw_expect(&bad, ISOCAST_ERR_ABI_MISMATCH, "size");
-    bad = d; bad.size = sizeof bad - 8;   raw_expect(&bad, ISOCAST_ERR_ABI_MISMATCH, "size");
+    bad = d; bad.size = offsetof(isocast_raw_desc, reserved) - 8; raw_expect(&bad, ISOCAST_ERR_ABI_MISMATCH, "size");
     bad = d; bad.dims[1] = 0;             raw_expect(&bad, ISOCAST_ERR_INVALID_ARGUMENT, "dims[1]");
     bad = d; bad.dims[0] = 70000;         raw_expect(&bad, ISOCAST_ERR_INVALID_ARGUMENT, "dims[0]");
     bad = d; bad.dims[0] = bad.dims[1] = bad.dims[2] = 65535;   /* 2^48: over the 2^40 limit */

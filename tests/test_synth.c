@@ -425,7 +425,7 @@ static void test_errors(void **state)
 
     e = d; e.size = 8;                         expect_fail(&e, ISOCAST_ERR_ABI_MISMATCH);
     e = d; e.size = 0;                         expect_fail(&e, ISOCAST_ERR_ABI_MISMATCH);
-    e = d; e.size = sizeof e - 8;              expect_fail(&e, ISOCAST_ERR_ABI_MISMATCH);
+    e = d; e.size = offsetof(isocast_generator_desc, reserved32) - 8; expect_fail(&e, ISOCAST_ERR_ABI_MISMATCH);
     e = d; e.generator = (isocast_generator)0;  expect_fail(&e, ISOCAST_ERR_UNSUPPORTED);
     e = d; e.generator = (isocast_generator)99; expect_fail(&e, ISOCAST_ERR_UNSUPPORTED);
     e = d; e.type = (isocast_scalar_type)17;   expect_fail(&e, ISOCAST_ERR_UNSUPPORTED);

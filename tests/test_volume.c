@@ -24,13 +24,23 @@ static const isocast_scalar_type all_types[] = {
 
 static char g_primed[256];
 
-/* Sets the thread-local message to a known text that no check below produces. */
+/* Sets this thread's message to a known text that no check below produces:
+ * the failure of get_value at (4242,4343,4444) on a 1x1x1 volume. */
 static void prime_message(void)
 {
-    double d = 0.0;
-    assert_int_equal(isocast_volume_get_value(NULL, 4242, 4343, 4444, &d), ISOCAST_ERR_INVALID_ARGUMENT);
+    static const float one = 1.0f;
+    isocast_volume_desc d = ISOCAST_VOLUME_DESC_INIT;
+    isocast_volume *v = NULL;
+    double got = 0.0;
+    d.dims[0] = d.dims[1] = d.dims[2] = 1;
+    d.type = ISOCAST_SCALAR_F32;
+    d.data = &one;
+    d.data_size = sizeof one;
+    assert_int_equal(isocast_volume_create(&v, &d), ISOCAST_OK);
+    assert_int_equal(isocast_volume_get_value(v, 4242, 4343, 4444, &got), ISOCAST_ERR_INVALID_ARGUMENT);
+    isocast_volume_release(v);
     snprintf(g_primed, sizeof g_primed, "%s", isocast_last_error_message());
-    assert_true(g_primed[0] != '\0');
+    assert_true(strstr(g_primed, "4242") != NULL);
 }
 
 /* The last failure set a message of its own (not empty, not the primer). */
@@ -406,7 +416,7 @@ static void size_zero_is_abi_mismatch(void **state)
     memset(&d, 0, sizeof d);
     expect_create_fails(&d, ISOCAST_ERR_ABI_MISMATCH);
     d = small_desc(f);
-    d.size = sizeof d - 1;                        /* smaller than any published version */
+    d.size = offsetof(isocast_volume_desc, reserved) - 1;   /* smaller than the first layout */
     expect_create_fails(&d, ISOCAST_ERR_ABI_MISMATCH);
 }
 

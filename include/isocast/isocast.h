@@ -99,6 +99,12 @@ typedef enum isocast_scalar_type {
 /* Bytes per sample of a scalar type; 0 for an unknown type. */
 ISOCAST_API size_t isocast_scalar_size(isocast_scalar_type type);
 
+/* Versioned structs: initialise with their _INIT macro, which sets .size (in
+ * C++, >= C++11, the macro is a value-initialising lambda).  The library reads
+ * the first .size bytes of a caller's struct and treats missing trailing
+ * fields as zero; the reserved words are optional, so a struct that ends
+ * before them (the layout of the first version) is accepted as well.        */
+
 /* True if a library-provided struct is new enough to contain `field`.       */
 #define ISOCAST_HAS_FIELD(ptr, type, field) \
     ((ptr)->size >= offsetof(type, field) + sizeof(((type *)0)->field))
@@ -130,7 +136,7 @@ typedef struct isocast_volume_desc {
 } isocast_volume_desc;
 
 #ifdef __cplusplus
-#  define ISOCAST_VOLUME_DESC_INIT { sizeof(isocast_volume_desc) }
+#  define ISOCAST_VOLUME_DESC_INIT ([] { isocast_volume_desc init_ = {}; init_.size = sizeof init_; return init_; }())
 #else
 #  define ISOCAST_VOLUME_DESC_INIT { .size = sizeof(isocast_volume_desc) }
 #endif
@@ -163,7 +169,7 @@ typedef struct isocast_raw_desc {
 } isocast_raw_desc;
 
 #ifdef __cplusplus
-#  define ISOCAST_RAW_DESC_INIT { sizeof(isocast_raw_desc) }
+#  define ISOCAST_RAW_DESC_INIT ([] { isocast_raw_desc init_ = {}; init_.size = sizeof init_; return init_; }())
 #else
 #  define ISOCAST_RAW_DESC_INIT { .size = sizeof(isocast_raw_desc) }
 #endif
@@ -204,7 +210,7 @@ typedef struct isocast_generator_desc {
 } isocast_generator_desc;
 
 #ifdef __cplusplus
-#  define ISOCAST_GENERATOR_DESC_INIT { sizeof(isocast_generator_desc) }
+#  define ISOCAST_GENERATOR_DESC_INIT ([] { isocast_generator_desc init_ = {}; init_.size = sizeof init_; return init_; }())
 #else
 #  define ISOCAST_GENERATOR_DESC_INIT { .size = sizeof(isocast_generator_desc) }
 #endif
@@ -227,7 +233,7 @@ typedef struct isocast_volume_info {
 } isocast_volume_info;
 
 #ifdef __cplusplus
-#  define ISOCAST_VOLUME_INFO_INIT { sizeof(isocast_volume_info) }
+#  define ISOCAST_VOLUME_INFO_INIT ([] { isocast_volume_info init_ = {}; init_.size = sizeof init_; return init_; }())
 #else
 #  define ISOCAST_VOLUME_INFO_INIT { .size = sizeof(isocast_volume_info) }
 #endif
@@ -250,7 +256,7 @@ typedef struct isocast_index_desc {
 } isocast_index_desc;
 
 #ifdef __cplusplus
-#  define ISOCAST_INDEX_DESC_INIT { sizeof(isocast_index_desc) }
+#  define ISOCAST_INDEX_DESC_INIT ([] { isocast_index_desc init_ = {}; init_.size = sizeof init_; return init_; }())
 #else
 #  define ISOCAST_INDEX_DESC_INIT { .size = sizeof(isocast_index_desc) }
 #endif
@@ -276,7 +282,7 @@ typedef struct isocast_index_info {
 } isocast_index_info;
 
 #ifdef __cplusplus
-#  define ISOCAST_INDEX_INFO_INIT { sizeof(isocast_index_info) }
+#  define ISOCAST_INDEX_INFO_INIT ([] { isocast_index_info init_ = {}; init_.size = sizeof init_; return init_; }())
 #else
 #  define ISOCAST_INDEX_INFO_INIT { .size = sizeof(isocast_index_info) }
 #endif
@@ -450,8 +456,8 @@ typedef struct isocast_thread_stats {
 } isocast_thread_stats;
 
 #ifdef __cplusplus
-#  define ISOCAST_FRAME_STATS_INIT  { sizeof(isocast_frame_stats) }
-#  define ISOCAST_THREAD_STATS_INIT { sizeof(isocast_thread_stats) }
+#  define ISOCAST_FRAME_STATS_INIT ([] { isocast_frame_stats init_ = {}; init_.size = sizeof init_; return init_; }())
+#  define ISOCAST_THREAD_STATS_INIT ([] { isocast_thread_stats init_ = {}; init_.size = sizeof init_; return init_; }())
 #else
 #  define ISOCAST_FRAME_STATS_INIT  { .size = sizeof(isocast_frame_stats) }
 #  define ISOCAST_THREAD_STATS_INIT { .size = sizeof(isocast_thread_stats) }

@@ -1,0 +1,41 @@
+// header_cxx.cpp - the public header compiles as C++ (-std=c++11 -Wall -Wextra
+// -pedantic -Werror, see tests/meson.build) with every _INIT macro, links
+// (extern "C"), and the runtime version matches the header's.
+#include <isocast/isocast.h>
+
+#include <cstdio>
+#include <cstring>
+
+int main()
+{
+    isocast_volume_desc vd = ISOCAST_VOLUME_DESC_INIT;
+    isocast_raw_desc rd = ISOCAST_RAW_DESC_INIT;
+    isocast_generator_desc gd = ISOCAST_GENERATOR_DESC_INIT;
+    isocast_volume_info vi = ISOCAST_VOLUME_INFO_INIT;
+    isocast_index_desc xd = ISOCAST_INDEX_DESC_INIT;
+    isocast_index_info xi = ISOCAST_INDEX_INFO_INIT;
+    isocast_frame_stats fs = ISOCAST_FRAME_STATS_INIT;
+    isocast_thread_stats ts = ISOCAST_THREAD_STATS_INIT;
+    bool bad = false;
+    bad |= vd.size != sizeof vd || vd.data != nullptr || vd.reserved[3] != 0;
+    bad |= rd.size != sizeof rd;
+    bad |= gd.size != sizeof gd;
+    bad |= vi.size != sizeof vi;
+    bad |= xd.size != sizeof xd;
+    bad |= xi.size != sizeof xi;
+    bad |= fs.size != sizeof fs;
+    bad |= ts.size != sizeof ts;
+    bad |= !ISOCAST_HAS_FIELD(&vi, isocast_volume_info, nonfinite_count);
+    bad |= ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_DEPTH) != 4;
+    isocast_frame_fn fn = nullptr;
+    isocast_release_fn rel = nullptr;
+    bad |= fn != nullptr || rel != nullptr;
+    if (isocast_version_number() != ISOCAST_VERSION_NUMBER) {
+        std::fprintf(stderr, "runtime version %u, header %u\n", unsigned(isocast_version_number()),
+                     unsigned(ISOCAST_VERSION_NUMBER));
+        bad = true;
+    }
+    if (std::strcmp(isocast_version_string(), ISOCAST_VERSION_STRING) != 0) bad = true;
+    if (bad) std::fprintf(stderr, "header_cxx: FAIL\n");
+    return bad ? 1 : 0;
+}
