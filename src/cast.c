@@ -8,19 +8,21 @@
  * traversal at the exit of the last entry crossed; a short one means a miss. */
 #include "isocast_internal.h"
 
-int isocast__cast_list(const isocast__trace_ctx *ctx, const isocast__ray *ray, const uint32_t *entries,
+int isocast__cast_list(const isocast__trace_ctx *ctx, const isocast__ray *ray, const isocast__entry *entries,
                        uint32_t n, int full, isocast__hit *hit, isocast__hybrid_counters *hc)
 {
     const isocast_index *x = ctx->index;
     double t_last = ray->t0;
     uint32_t i;
     for (i = 0; i < n; i++) {
-        uint32_t e = entries[i], lo[3], hi[3];
-        uint64_t id = e >> 4;
-        int sub = (int)(e & 15u);
+        uint32_t b[3], lo[3], hi[3];
+        int sub = isocast__entry_sub(entries[i]);
+        uint64_t id;
         double ta, tb;
-        isocast__entry_box(x, id, sub - 1, lo, hi);
+        isocast__entry_block(entries[i], b);
+        isocast__entry_box(x, b, sub - 1, lo, hi);
         if (!isocast__ray_box(ray, lo, hi, &ta, &tb)) continue;
+        id = isocast__block_id(x, b[0], b[1], b[2]);
         if (sub == 0 ? isocast__trace_block(ctx, ray, id, lo, ta, tb, hit)
                      : isocast__trace_sub(ctx, ray, id, sub - 1, lo, ta, tb, hit))
             return 1;

@@ -345,21 +345,32 @@ int isocast__trace_sub(const isocast__trace_ctx *ctx, const isocast__ray *ray, u
                        const uint32_t origin[3], double t0, double t1, isocast__hit *hit);
 /* The standard traversal restricted to [t_start, ray->t1]: how a full list resumes. */
 int isocast__trace_from(const isocast__trace_ctx *ctx, const isocast__ray *ray, double t_start, isocast__hit *hit);
-/* Box of a block, or of its half-size child oct (oct < 0: the whole block),
- * clipped to the cells; lo is the unclipped origin for every listed entry. */
-void isocast__entry_box(const isocast_index *x, uint64_t id, int oct, uint32_t lo[3], uint32_t hi[3]);
+/* Box of block b (grid coordinates), or of its half-size child oct (oct < 0:
+ * the whole block), clipped to the cells; lo is the unclipped origin for every
+ * listed entry. */
+void isocast__entry_box(const isocast_index *x, const uint32_t b[3], int oct, uint32_t lo[3], uint32_t hi[3]);
 
 /* ---- lists.c: Phase I of the hybrid method ----------------------------------------
  * One list of at most k entries per packet of P x P pixels, front to back.  An
- * entry is (block id << 4) | sub: sub 0 is the whole block, 1 + oct its
- * half-size child oct (the adaptive block size).                              */
-#define ISOCAST__ENTRY(id, sub) ((uint32_t)((id) << 4) | (uint32_t)(sub))
-#define ISOCAST__MAX_ENTRY_BLOCKS (1u << 28)
+ * entry packs the block's grid coordinates (20 bits each; a volume has at most
+ * 16384 blocks per axis) and sub: 0 for the whole block, 1 + oct for its
+ * half-size child oct (the adaptive block size).  Coordinates rather than a
+ * linear id spare Phase II three divisions per entry.                        */
+typedef uint64_t isocast__entry;
+#define ISOCAST__ENTRY(b, sub) ((uint64_t)(sub) | (uint64_t)(b)[0] << 4 | (uint64_t)(b)[1] << 24 | \
+                                (uint64_t)(b)[2] << 44)
+static inline int isocast__entry_sub(isocast__entry e) { return (int)(e & 15u); }
+static inline void isocast__entry_block(isocast__entry e, uint32_t b[3])
+{
+    b[0] = (uint32_t)(e >> 4) & 0xfffffu;
+    b[1] = (uint32_t)(e >> 24) & 0xfffffu;
+    b[2] = (uint32_t)(e >> 44) & 0xfffffu;
+}
 
 typedef struct isocast__lists {
     uint32_t  packet, pw, ph, k;
     uint16_t *count;              /* per packet */
-    uint32_t *entries;            /* per packet, k slots */
+    isocast__entry *entries;      /* per packet, k slots */
     uint32_t *resume;             /* block at which the list became full */
     size_t    capacity;           /* packets * k allocated */
     size_t    packets_capacity;
@@ -392,7 +403,7 @@ typedef struct isocast__hybrid_counters {
     uint64_t miss_after_partial, miss_after_full, resumed;
 } isocast__hybrid_counters;
 
-int isocast__cast_list(const isocast__trace_ctx *ctx, const isocast__ray *ray, const uint32_t *entries,
+int isocast__cast_list(const isocast__trace_ctx *ctx, const isocast__ray *ray, const isocast__entry *entries,
                        uint32_t n, int full, isocast__hit *hit, isocast__hybrid_counters *hc);
 
 /* ---- schedule.c: Z-ordered tiles and the paper's W/2, W/4, ... groups ---------------- */

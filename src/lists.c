@@ -44,7 +44,7 @@ isocast_status isocast__lists_reserve(isocast__lists *l, uint32_t width, uint32_
         l->packets_capacity = packets;
     }
     if (slots > l->capacity) {
-        uint32_t *e = (uint32_t *)realloc(l->entries, slots * sizeof *e);
+        isocast__entry *e = (isocast__entry *)realloc(l->entries, slots * sizeof *e);
         if (!e) return isocast__fail(ISOCAST_ERR_OUT_OF_MEMORY, "packet lists of %zu entries", slots);
         l->entries = e;
         l->capacity = slots;
@@ -173,7 +173,7 @@ static int any_open(const isocast__lists *l, const rect *r)
     return 0;
 }
 
-static void append(isocast__lists *l, const rect *r, uint32_t entry, uint32_t block)
+static void append(isocast__lists *l, const rect *r, isocast__entry entry, uint32_t block)
 {
     int32_t x, y;
     for (y = r->y0; y <= r->y1; y++)
@@ -202,16 +202,16 @@ static int near_octant(const isocast__phase1 *p, const int has[3], const double 
     return oct;
 }
 
-static void visit_block(isocast__phase1 *p, uint64_t id)
+static void visit_block(isocast__phase1 *p, uint64_t id, const uint32_t b[3])
 {
     const isocast_index *x = p->index;
     uint32_t lo[3], hi[3];
     rect r;
     p->blocks_projected++;
-    isocast__entry_box(x, id, -1, lo, hi);
+    isocast__entry_box(x, b, -1, lo, hi);
     if (!project(p, lo, hi, &r)) return;
     if (!p->half_blocks) {
-        append(p->lists, &r, ISOCAST__ENTRY(id, 0), (uint32_t)id);
+        append(p->lists, &r, ISOCAST__ENTRY(b, 0), (uint32_t)id);
         return;
     }
     if (!any_open(p->lists, &r)) return;
@@ -226,8 +226,8 @@ static void visit_block(isocast__phase1 *p, uint64_t id)
         for (i = 0; i < 8; i++) {
             int oct = i ^ first;
             if (!isocast__nibble_hits(nib[oct], in)) continue;
-            isocast__entry_box(x, id, oct, lo, hi);
-            if (project(p, lo, hi, &r)) append(p->lists, &r, ISOCAST__ENTRY(id, 1 + oct), (uint32_t)id);
+            isocast__entry_box(x, b, oct, lo, hi);
+            if (project(p, lo, hi, &r)) append(p->lists, &r, ISOCAST__ENTRY(b, 1 + oct), (uint32_t)id);
         }
     }
 }
@@ -255,10 +255,11 @@ static void visit_node(isocast__phase1 *p, uint32_t ni)
         int oct = i ^ first;
         if ((oct & ~split) || !(nd->mask & (1u << oct))) continue;
         if (nd->first == ISOCAST__BLOCK_CHILDREN) {
-            uint64_t id = isocast__block_id(x, nd->org[0] + (uint32_t)(oct & 1),
-                                            nd->org[1] + (uint32_t)((oct >> 1) & 1),
-                                            nd->org[2] + (uint32_t)((oct >> 2) & 1));
-            if (isocast__range_hits(x->block_range[id], p->codes)) visit_block(p, id);
+            uint32_t b[3];
+            uint64_t id;
+            for (a = 0; a < 3; a++) b[a] = nd->org[a] + (uint32_t)((oct >> a) & 1);
+            id = isocast__block_id(x, b[0], b[1], b[2]);
+            if (isocast__range_hits(x->block_range[id], p->codes)) visit_block(p, id, b);
         } else {
             uint32_t ci = nd->first + isocast__popcount8(nd->mask & ((1u << oct) - 1u));
             if (isocast__range_hits(x->nodes[ci].range, p->codes)) visit_node(p, ci);

@@ -184,7 +184,7 @@ static void render_pixel(isocast_renderer *r, const isocast__trace_ctx *ctx, thr
 {
     size_t i = (size_t)py * (uint32_t)r->frame.width + px;
     int need_normal = (r->fb.rgba != NULL) || (r->fb.normal != NULL);
-    const uint32_t *entries = NULL;
+    const isocast__entry *entries = NULL;
     uint32_t n = 0;
     double org[3], dir[3];
     isocast__ray ray;
@@ -354,8 +354,6 @@ static isocast_status prepare_frame(isocast_renderer *r)
     r->tiles_total = r->tiles_x * r->tiles_y;
     r->next_tile = r->tiles_done = r->last_progress_tiles = r->next_group = 0;
     if (s->mode == ISOCAST_MODE_HYBRID) {
-        if (r->index->num_blocks >= ISOCAST__MAX_ENTRY_BLOCKS)
-            return isocast__fail(ISOCAST_ERR_UNSUPPORTED, "hybrid mode supports up to 2^28 blocks");
         st = isocast__lists_reserve(&r->lists, (uint32_t)s->width, (uint32_t)s->height, (uint32_t)s->packet,
                                     (uint32_t)s->k);
         if (st == ISOCAST_OK) st = isocast__schedule_tiles(&r->sched, r->tiles_x, r->tiles_y, (uint32_t)s->curve);

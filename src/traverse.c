@@ -314,14 +314,11 @@ int isocast__trace_standard(const isocast__trace_ctx *ctx, const isocast__ray *r
 
 /* ---- pieces of the hybrid method ------------------------------------------------ */
 
-void isocast__entry_box(const isocast_index *x, uint64_t id, int oct, uint32_t lo[3], uint32_t hi[3])
+void isocast__entry_box(const isocast_index *x, const uint32_t b[3], int oct, uint32_t lo[3], uint32_t hi[3])
 {
-    uint64_t rest = id;
     uint32_t size = x->block, c[3];
     int a;
-    c[0] = (uint32_t)(rest % x->nb[0]) * x->block; rest /= x->nb[0];
-    c[1] = (uint32_t)(rest % x->nb[1]) * x->block; rest /= x->nb[1];
-    c[2] = (uint32_t)rest * x->block;
+    for (a = 0; a < 3; a++) c[a] = b[a] * x->block;
     if (oct >= 0) {
         size /= 2;
         for (a = 0; a < 3; a++) c[a] += size * (uint32_t)((oct >> a) & 1);
