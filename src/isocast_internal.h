@@ -307,8 +307,10 @@ typedef struct isocast__ray {
     double   inv[3];              /* 1/d, 0 where d == 0 */
     int      zero[3];             /* d[a] == 0 (either sign) */
     int32_t  cc[3];               /* for zero axes: the cell coordinate the ray lies in */
-    double   t0, t1;              /* the ray's extent inside the cell domain */
-    int      ref_inside;          /* class at t0 */
+    double   t0, t1;              /* the ray's extent inside the cell domain (and clip region) */
+    int      ref_inside;          /* class at t0 (one isovalue) */
+    uint32_t ref_mask;            /* class at t0 per isovalue, bit j (several) */
+    int      clip_entry;          /* the clip plane (0..5, 6 for the box) that set t0, or -1 */
 } isocast__ray;
 
 typedef struct isocast__hit {
@@ -316,15 +318,35 @@ typedef struct isocast__hit {
     uint32_t cell[3];
     double   local[3];            /* hit position inside the cell, [0,1]^3 */
     double   g[8];                /* the hit cell's corners minus iso */
+    int      surface;             /* which isovalue */
+    int      cap;                 /* clip plane of a capped cut face, or -1 */
 } isocast__hit;
+
+#define ISOCAST__MAX_ISOS 8
+#define ISOCAST__MAX_CLIP 6
 
 typedef struct isocast__trace_ctx {
     const isocast_index *index;
-    double   iso;
+    double   iso;                 /* the first isovalue */
     isocast__iso_codes codes;
+    int      niso;                /* 1: the single-isovalue traversal */
+    double   isos[ISOCAST__MAX_ISOS];
+    isocast__iso_codes codes_v[ISOCAST__MAX_ISOS];
+    int      nclip;               /* world clip planes n.p + d >= 0 keep p */
+    double   clip[ISOCAST__MAX_CLIP + 1][4];
+    int      clip_box;            /* clip[nclip..]: the box, as min/max in box_lo/hi */
+    double   box_lo[3], box_hi[3];
     isocast__solver solver;
     isocast__counters *count;
 } isocast__trace_ctx;
+
+/* A context for one isovalue, no clipping, the balanced solver in double. */
+void isocast__trace_ctx_init(isocast__trace_ctx *ctx, const isocast_index *x, double iso, isocast__counters *count);
+/* Fills the isovalue fields of ctx (n >= 1). */
+void isocast__trace_set_isos(isocast__trace_ctx *ctx, const isocast_index *x, const double *isos, int n);
+/* Moves the ray's start to t (continuing past a translucent layer): new
+ * reference classes from the interpolant at t.  Returns 0 if nothing is left. */
+int isocast__ray_restart(const isocast__trace_ctx *ctx, isocast__ray *ray, double t);
 
 /* Prepares an index-space ray from a world ray; returns 0 if it misses the
  * cell domain entirely.  tmin/tmax bound the world ray parameter.           */

@@ -233,13 +233,10 @@ static void maybe_progress(isocast_renderer *r)
 
 static void trace_ctx_init(const isocast_renderer *r, isocast__trace_ctx *ctx, thread_slot *slot)
 {
-    ctx->index = r->index;
-    ctx->iso = r->frame.iso;
-    ctx->codes = isocast__iso_to_codes(r->index, r->frame.iso);
+    isocast__trace_ctx_init(ctx, r->index, r->frame.iso, &slot->count);
     ctx->solver.method = r->frame.method;
     ctx->solver.steps = r->frame.steps;
     ctx->solver.precision = r->frame.precision;
-    ctx->count = &slot->count;
 }
 
 static int cancelled(const isocast_renderer *r) { return __atomic_load_n(&r->cancel, __ATOMIC_RELAXED); }

@@ -89,182 +89,182 @@ static int cell_all_finite(const double c[8])
     return z == 0.0;
 }
 
-static int trace_cell(const isocast__trace_ctx *ctx, const isocast__ray *ray, const uint32_t cell[3],
-                      double ta, double tb, isocast__hit *hit)
-{
-    const isocast_index *x = ctx->index;
-    double c[8], g[8], a[3], e[3], lo, hi;
-    isocast__cell_hit ch;
-    int i;
-    ctx->count->cells++;
-    isocast__load_cell(x->samples, cell[0], cell[1], cell[2], c);
-    if (isocast__type_is_float(x->samples->type) && !cell_all_finite(c)) return 0;
-    lo = hi = g[0] = c[0] - ctx->iso;
-    for (i = 1; i < 8; i++) {
-        g[i] = c[i] - ctx->iso;
-        if (g[i] < lo) lo = g[i];
-        if (g[i] > hi) hi = g[i];
-    }
-    /* The interpolant stays within the corner range: no class change possible. */
-    if (ray->ref_inside ? lo >= 0.0 : hi < 0.0) return 0;
-    for (i = 0; i < 3; i++) {
-        a[i] = local_coord(ray, i, cell[i], ta);
-        e[i] = local_coord(ray, i, cell[i], tb);
-    }
-#ifdef ISOCAST_DEBUG_TRACE
-    fprintf(stderr, "cell %u %u %u  t [%.9g %.9g]  a (%.6g %.6g %.6g) e (%.6g %.6g %.6g) g0 %.6g g1 %.6g\n", cell[0], cell[1], cell[2], ta, tb,
-            a[0], a[1], a[2], e[0], e[1], e[2], isocast__trilerp(g, a[0], a[1], a[2]), isocast__trilerp(g, e[0], e[1], e[2]));
-#endif
-    if (!isocast__intersect_cell(g, a, e, ray->ref_inside, &ctx->solver, &ch)) {
-        ctx->count->evals += ch.evals;
-        return 0;
-    }
-    ctx->count->evals += ch.evals;
-    hit->t = ta + ch.s * (tb - ta);
-    for (i = 0; i < 3; i++) {
-        hit->cell[i] = cell[i];
-        hit->local[i] = a[i] + ch.s * (e[i] - a[i]);
-    }
-    memcpy(hit->g, g, sizeof hit->g);
-    return 1;
-}
+/* ---- the template, for one isovalue and for several --------------------------- */
+#define ISOCAST__MULTI 0
+#define FN(name) name##_single
+#define RANGE_HITS(r) isocast__range_hits((r), ctx->codes)
+#define NIBS isocast__iso_nibbles
+#define NIBS_INIT(n, br) ((n) = isocast__iso_to_nibbles((br), ctx->codes))
+#define NIB_HITS(nib, n) isocast__nibble_hits((nib), *(n))
+#include "traverse_impl.h"
+#undef ISOCAST__MULTI
+#undef FN
+#undef RANGE_HITS
+#undef NIBS
+#undef NIBS_INIT
+#undef NIB_HITS
 
-/* A 2x2x2-cell leaf at cell c. */
-static int trace_leaf(const isocast__trace_ctx *ctx, const isocast__ray *ray, const uint32_t c[3],
-                      double t0, double t1, isocast__hit *hit)
+typedef struct multi_nibbles { isocast__iso_nibbles n[ISOCAST__MAX_ISOS]; } multi_nibbles;
+
+static int multi_range_hits(const isocast__trace_ctx *ctx, isocast__range r)
 {
-    static const int has[3] = {1, 1, 1};
-    const isocast_index *x = ctx->index;
-    double plane[3];
-    seg s[4];
-    int n, i, a;
-    ctx->count->steps++;
-    for (a = 0; a < 3; a++) plane[a] = (double)c[a] + 1.0;
-    n = split_segments(ray, has, plane, t0, t1, s);
-    for (i = 0; i < n; i++) {
-        uint32_t cell[3];
-        int inside = 1;
-        for (a = 0; a < 3; a++) {
-            cell[a] = c[a] + (uint32_t)((s[i].oct >> a) & 1);
-            if (cell[a] >= x->cells[a]) inside = 0;
-        }
-        if (inside && trace_cell(ctx, ray, cell, s[i].ta, s[i].tb, hit)) return 1;
-    }
+    int j;
+    for (j = 0; j < ctx->niso; j++)
+        if (isocast__range_hits(r, ctx->codes_v[j])) return 1;
     return 0;
 }
 
-/* The 4^3-cell node at cell c whose 8 leaves have nibbles nib[0..7]. */
-static int trace_quad(const isocast__trace_ctx *ctx, const isocast__ray *ray, const uint32_t c[3],
-                      const uint8_t *nib, isocast__iso_nibbles in, double t0, double t1,
-                      isocast__hit *hit)
+static void multi_nibbles_init(const isocast__trace_ctx *ctx, multi_nibbles *m, isocast__range br)
 {
-    static const int has[3] = {1, 1, 1};
-    double plane[3];
-    seg s[4];
-    int n, i, a;
-    ctx->count->steps++;
-    for (a = 0; a < 3; a++) plane[a] = (double)c[a] + 2.0;
-    n = split_segments(ray, has, plane, t0, t1, s);
-    for (i = 0; i < n; i++) {
-        uint32_t lc[3];
-        if (!isocast__nibble_hits(nib[s[i].oct], in)) continue;
-        for (a = 0; a < 3; a++) lc[a] = c[a] + 2u * (uint32_t)((s[i].oct >> a) & 1);
-        if (trace_leaf(ctx, ray, lc, s[i].ta, s[i].tb, hit)) return 1;
-    }
+    int j;
+    for (j = 0; j < ctx->niso; j++) m->n[j] = isocast__iso_to_nibbles(br, ctx->codes_v[j]);
+}
+
+static int multi_nibble_hits(const isocast__trace_ctx *ctx, uint8_t nib, const multi_nibbles *m)
+{
+    int j;
+    for (j = 0; j < ctx->niso; j++)
+        if (isocast__nibble_hits(nib, m->n[j])) return 1;
     return 0;
 }
+
+#define ISOCAST__MULTI 1
+#define FN(name) name##_multi
+#define RANGE_HITS(r) multi_range_hits(ctx, (r))
+#define NIBS multi_nibbles
+#define NIBS_INIT(n, br) multi_nibbles_init(ctx, &(n), (br))
+#define NIB_HITS(nib, n) multi_nibble_hits(ctx, (nib), (n))
+#include "traverse_impl.h"
+#undef ISOCAST__MULTI
+#undef FN
+#undef RANGE_HITS
+#undef NIBS
+#undef NIBS_INIT
+#undef NIB_HITS
+
+/* ---- entry points: the frame's isovalue count picks the variant ---------------- */
 
 int isocast__trace_block(const isocast__trace_ctx *ctx, const isocast__ray *ray, uint64_t id,
                          const uint32_t c[3], double t0, double t1, isocast__hit *hit)
 {
-    static const int has[3] = {1, 1, 1};
-    const isocast_index *x = ctx->index;
-    const uint8_t *nib = x->block_nibbles + id * x->nodes_per_block;
-    isocast__iso_nibbles in = isocast__iso_to_nibbles(x->block_range[id], ctx->codes);
-    double plane[3];
-    seg s[4];
-    int n, i, a;
-    if (x->block == 4) {
-        ctx->count->steps++;
-        for (a = 0; a < 3; a++) plane[a] = (double)c[a] + 2.0;
-        n = split_segments(ray, has, plane, t0, t1, s);
-        for (i = 0; i < n; i++) {
-            uint32_t lc[3];
-            if (!isocast__nibble_hits(nib[s[i].oct], in)) continue;
-            for (a = 0; a < 3; a++) lc[a] = c[a] + 2u * (uint32_t)((s[i].oct >> a) & 1);
-            if (trace_leaf(ctx, ray, lc, s[i].ta, s[i].tb, hit)) return 1;
-        }
-        return 0;
-    }
-    ctx->count->steps++;
-    for (a = 0; a < 3; a++) plane[a] = (double)c[a] + 4.0;
-    n = split_segments(ray, has, plane, t0, t1, s);
-    for (i = 0; i < n; i++) {
-        uint32_t qc[3];
-        int oct = s[i].oct;
-        if (!isocast__nibble_hits(nib[oct], in)) continue;
-        for (a = 0; a < 3; a++) qc[a] = c[a] + 4u * (uint32_t)((oct >> a) & 1);
-        if (trace_quad(ctx, ray, qc, nib + 8 + 8 * oct, in, s[i].ta, s[i].tb, hit)) return 1;
-    }
-    return 0;
+    return ctx->niso > 1 ? isocast__trace_block_multi(ctx, ray, id, c, t0, t1, hit)
+                         : isocast__trace_block_single(ctx, ray, id, c, t0, t1, hit);
 }
 
-static int trace_node(const isocast__trace_ctx *ctx, const isocast__ray *ray, uint32_t ni, double t0,
-                      double t1, isocast__hit *hit)
+int isocast__trace_sub(const isocast__trace_ctx *ctx, const isocast__ray *ray, uint64_t id, int oct,
+                       const uint32_t c[3], double t0, double t1, isocast__hit *hit)
 {
-    const isocast_index *x = ctx->index;
-    const isocast__bono_node *nd = &x->nodes[ni];
-    int has[3], a, n, i;
-    double plane[3];
-    seg s[4];
-    ctx->count->steps++;
-    for (a = 0; a < 3; a++) {
-        has[a] = nd->l2[a] > 0;
-        plane[a] = has[a] ? (double)((nd->org[a] + (1u << (nd->l2[a] - 1))) * x->block) : 0.0;
-    }
-    n = split_segments(ray, has, plane, t0, t1, s);
-    for (i = 0; i < n; i++) {
-        int oct = s[i].oct;
-        if (!(nd->mask & (1u << oct))) continue;
-        if (nd->first == ISOCAST__BLOCK_CHILDREN) {
-            uint32_t b[3], c[3];
-            uint64_t id;
-            for (a = 0; a < 3; a++) {
-                b[a] = nd->org[a] + (uint32_t)((oct >> a) & 1);
-                c[a] = b[a] * x->block;
-            }
-            id = isocast__block_id(x, b[0], b[1], b[2]);
-            if (isocast__range_hits(x->block_range[id], ctx->codes) &&
-                isocast__trace_block(ctx, ray, id, c, s[i].ta, s[i].tb, hit))
-                return 1;
-        } else {
-            uint32_t ci = nd->first + popcount8[nd->mask & ((1u << oct) - 1u)];
-            if (isocast__range_hits(x->nodes[ci].range, ctx->codes) &&
-                trace_node(ctx, ray, ci, s[i].ta, s[i].tb, hit))
-                return 1;
-        }
-    }
-    return 0;
+    return ctx->niso > 1 ? isocast__trace_sub_multi(ctx, ray, id, oct, c, t0, t1, hit)
+                         : isocast__trace_sub_single(ctx, ray, id, oct, c, t0, t1, hit);
 }
 
-/* Class of the interpolant at the ray's start t0 (outside if its cell is empty). */
-static int start_class(const isocast__trace_ctx *ctx, const isocast__ray *ray)
+int isocast__trace_standard(const isocast__trace_ctx *ctx, const isocast__ray *ray, isocast__hit *hit)
+{
+    return ctx->niso > 1 ? isocast__trace_standard_multi(ctx, ray, hit)
+                         : isocast__trace_standard_single(ctx, ray, hit);
+}
+
+int isocast__trace_from(const isocast__trace_ctx *ctx, const isocast__ray *ray, double t_start, isocast__hit *hit)
+{
+    return ctx->niso > 1 ? isocast__trace_from_multi(ctx, ray, t_start, hit)
+                         : isocast__trace_from_single(ctx, ray, t_start, hit);
+}
+
+/* Class of the interpolant at the ray's start t0 (outside if its cell is
+ * empty), as ref_inside for the first isovalue and ref_mask for all. */
+static void start_class(const isocast__trace_ctx *ctx, isocast__ray *ray)
 {
     const isocast_index *x = ctx->index;
-    double c[8], p[3];
+    double c[8], p[3], f;
     uint32_t cell[3];
-    int a;
+    int a, j;
+    ray->ref_inside = 0;
+    ray->ref_mask = 0;
     for (a = 0; a < 3; a++) {
-        double f = floor(ray->o[a] + ray->t0 * ray->d[a]);
-        if (ray->zero[a]) f = (double)ray->cc[a];
-        if (f < 0.0) f = 0.0;
-        if (f > (double)x->cells[a] - 1.0) f = (double)x->cells[a] - 1.0;
-        cell[a] = (uint32_t)f;
+        double q = floor(ray->o[a] + ray->t0 * ray->d[a]);
+        if (ray->zero[a]) q = (double)ray->cc[a];
+        if (q < 0.0) q = 0.0;
+        if (q > (double)x->cells[a] - 1.0) q = (double)x->cells[a] - 1.0;
+        cell[a] = (uint32_t)q;
         p[a] = local_coord(ray, a, cell[a], ray->t0);
     }
     isocast__load_cell(x->samples, cell[0], cell[1], cell[2], c);
-    if (isocast__type_is_float(x->samples->type) && !cell_all_finite(c)) return 0;
-    return isocast__trilerp(c, p[0], p[1], p[2]) - ctx->iso >= 0.0;
+    if (isocast__type_is_float(x->samples->type) && !cell_all_finite(c)) return;
+    f = isocast__trilerp(c, p[0], p[1], p[2]);
+    ray->ref_inside = f - ctx->iso >= 0.0;
+    for (j = 0; j < ctx->niso; j++)
+        if (f - ctx->isos[j] >= 0.0) ray->ref_mask |= 1u << j;
+}
+
+void isocast__trace_ctx_init(isocast__trace_ctx *ctx, const isocast_index *x, double iso, isocast__counters *count)
+{
+    memset(ctx, 0, sizeof *ctx);
+    ctx->index = x;
+    isocast__trace_set_isos(ctx, x, &iso, 1);
+    ctx->solver.method = ISOCAST_INTERSECT_MARMITT;
+    ctx->solver.steps = 2;
+    ctx->solver.precision = ISOCAST_PRECISION_DOUBLE;
+    ctx->count = count;
+}
+
+void isocast__trace_set_isos(isocast__trace_ctx *ctx, const isocast_index *x, const double *isos, int n)
+{
+    int j;
+    ctx->niso = n < 1 ? 1 : (n > ISOCAST__MAX_ISOS ? ISOCAST__MAX_ISOS : n);
+    for (j = 0; j < ctx->niso; j++) {
+        ctx->isos[j] = isos[j];
+        ctx->codes_v[j] = isocast__iso_to_codes(x, isos[j]);
+    }
+    ctx->iso = ctx->isos[0];
+    ctx->codes = ctx->codes_v[0];
+}
+
+int isocast__ray_restart(const isocast__trace_ctx *ctx, isocast__ray *ray, double t)
+{
+    if (!(ray->t1 > t)) return 0;
+    ray->t0 = t;
+    ray->clip_entry = -1;
+    start_class(ctx, ray);
+    return 1;
+}
+
+/* Clips [t0, t1] to the kept side of every clip plane and to the clip box
+ * (world space; t is shared); records which one set t0. */
+static int clip_interval(const isocast__trace_ctx *ctx, const double org[3], const double dir[3],
+                         double *t0, double *t1, int *entry)
+{
+    int i, a;
+    *entry = -1;
+    for (i = 0; i < ctx->nclip; i++) {
+        const double *pl = ctx->clip[i];
+        double dn = pl[0] * dir[0] + pl[1] * dir[1] + pl[2] * dir[2];
+        double on = pl[0] * org[0] + pl[1] * org[1] + pl[2] * org[2] + pl[3];
+        if (dn == 0.0) {
+            if (on < 0.0) return 0;
+            continue;
+        }
+        if (dn > 0.0) {
+            double t = -on / dn;
+            if (t > *t0) { *t0 = t; *entry = i; }
+        } else {
+            double t = -on / dn;
+            if (t < *t1) *t1 = t;
+        }
+    }
+    if (ctx->clip_box)
+        for (a = 0; a < 3; a++) {
+            double tn, tf;
+            if (dir[a] == 0.0) {
+                if (org[a] < ctx->box_lo[a] || org[a] > ctx->box_hi[a]) return 0;
+                continue;
+            }
+            tn = (ctx->box_lo[a] - org[a]) / dir[a];
+            tf = (ctx->box_hi[a] - org[a]) / dir[a];
+            if (tn > tf) { double t = tn; tn = tf; tf = t; }
+            if (tn > *t0) { *t0 = tn; *entry = ISOCAST__MAX_CLIP + a; }
+            if (tf < *t1) *t1 = tf;
+        }
+    return *t1 > *t0;
 }
 
 int isocast__ray_setup(const isocast__trace_ctx *ctx, const double org[3], const double dir[3],
@@ -298,18 +298,13 @@ int isocast__ray_setup(const isocast__trace_ctx *ctx, const double org[3], const
             if (tf < t1) t1 = tf;
         }
     }
+    ray->clip_entry = -1;
+    if ((ctx->nclip || ctx->clip_box) && !clip_interval(ctx, org, dir, &t0, &t1, &ray->clip_entry)) return 0;
     if (!(t1 > t0)) return 0;
     ray->t0 = t0;
     ray->t1 = t1;
-    ray->ref_inside = start_class(ctx, ray);
+    start_class(ctx, ray);
     return 1;
-}
-
-int isocast__trace_standard(const isocast__trace_ctx *ctx, const isocast__ray *ray, isocast__hit *hit)
-{
-    const isocast_index *x = ctx->index;
-    if (!x->num_blocks || !isocast__range_hits(x->nodes[0].range, ctx->codes)) return 0;
-    return trace_node(ctx, ray, 0, ray->t0, ray->t1, hit);
 }
 
 /* ---- pieces of the hybrid method ------------------------------------------------ */
@@ -351,20 +346,3 @@ int isocast__ray_box(const isocast__ray *ray, const uint32_t lo[3], const uint32
     return t1 > t0;
 }
 
-int isocast__trace_sub(const isocast__trace_ctx *ctx, const isocast__ray *ray, uint64_t id, int oct,
-                       const uint32_t c[3], double t0, double t1, isocast__hit *hit)
-{
-    const isocast_index *x = ctx->index;
-    const uint8_t *nib = x->block_nibbles + id * x->nodes_per_block;
-    if (x->block == 4) return trace_leaf(ctx, ray, c, t0, t1, hit);
-    return trace_quad(ctx, ray, c, nib + 8 + 8 * oct, isocast__iso_to_nibbles(x->block_range[id], ctx->codes),
-                      t0, t1, hit);
-}
-
-int isocast__trace_from(const isocast__trace_ctx *ctx, const isocast__ray *ray, double t_start, isocast__hit *hit)
-{
-    const isocast_index *x = ctx->index;
-    if (!x->num_blocks || !isocast__range_hits(x->nodes[0].range, ctx->codes)) return 0;
-    if (!(ray->t1 > t_start)) return 0;
-    return trace_node(ctx, ray, 0, t_start, ray->t1, hit);
-}

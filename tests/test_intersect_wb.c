@@ -24,13 +24,8 @@ static void tracer_init(tracer *t, isocast_volume *v, uint32_t block, double iso
     d.block_size = block;
     assert_ok(isocast_index_build(&t->x, v, &d));
     memset(&t->count, 0, sizeof t->count);
-    t->ctx.index = t->x;
-    t->ctx.iso = iso;
-    t->ctx.codes = isocast__iso_to_codes(t->x, iso);
-    t->ctx.solver.method = ISOCAST_INTERSECT_MARMITT;
+    isocast__trace_ctx_init(&t->ctx, t->x, iso, &t->count);
     t->ctx.solver.steps = steps;
-    t->ctx.solver.precision = ISOCAST_PRECISION_DOUBLE;
-    t->ctx.count = &t->count;
 }
 
 static int trace(tracer *t, const double o[3], const double d[3], double *t_hit)
