@@ -25,7 +25,7 @@ isocast_sources = files(
   'src/status.c', 'src/volume.c', 'src/io_raw.c', 'src/io_nrrd.c', 'src/synth.c',
   'src/blocks.c', 'src/bono.c', 'src/index.c',
   'src/camera.c', 'src/intersect.c', 'src/traverse.c', 'src/shade.c',
-  'src/lists.c', 'src/schedule.c', 'src/cast.c',
+  'src/lists.c', 'src/schedule.c', 'src/cast.c', 'src/effects.c',
   'src/pool.c', 'src/framebuffer.c', 'src/png.c', 'src/renderer.c')
 isocast_map = meson.current_source_dir() / 'src' / 'isocast.map'
 isocast_deps = [threads_dep, png_dep, zlib_dep, m_dep]
@@ -71,4 +71,15 @@ endif
 cmocka_dep = dependency('cmocka', required: get_option('tests'))
 if cmocka_dep.found()
   subdir('tests')
+endif
+
+# ABI baseline: `meson compile -C build-abi abi-dump` (a debugoptimized build)
+# at release time only; CI compares every build with it (see .ci/run).
+abidw = find_program('abidw', required: false)
+if abidw.found()
+  run_target('abi-dump', command: [abidw,
+    '--no-corpus-path', '--no-comp-dir-path', '--short-locs',
+    '--headers-dir', meson.project_source_root() / 'include/isocast',
+    '--out-file', meson.project_source_root() / 'tests/abi/libisocast.so.' + isocast_soversion + '.abi',
+    libisocast])
 endif

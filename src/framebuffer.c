@@ -11,6 +11,9 @@ size_t isocast_channel_pixel_size(isocast_channel channel)
     case ISOCAST_CHANNEL_DEPTH:  return sizeof(float);
     case ISOCAST_CHANNEL_NORMAL: return 3 * sizeof(float);
     case ISOCAST_CHANNEL_CELL:   return sizeof(uint32_t);
+    case ISOCAST_CHANNEL_POSITION: return 3 * sizeof(float);
+    case ISOCAST_CHANNEL_SURFACE_ID: return sizeof(int32_t);
+    case ISOCAST_CHANNEL_HIT_MASK: return 1;
     }
     return 0;
 }
@@ -34,7 +37,10 @@ isocast_status isocast__fb_resize(isocast__framebuffer *fb, uint32_t w, uint32_t
     if ((st = grow((void **)&fb->rgba, n * 4, channels & ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_COLOR))) ||
         (st = grow((void **)&fb->depth, n * sizeof(float), channels & ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_DEPTH))) ||
         (st = grow((void **)&fb->normal, n * 3 * sizeof(float), channels & ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_NORMAL))) ||
-        (st = grow((void **)&fb->cell, n * sizeof(uint32_t), channels & ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_CELL))))
+        (st = grow((void **)&fb->cell, n * sizeof(uint32_t), channels & ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_CELL))) ||
+        (st = grow((void **)&fb->position, n * 3 * sizeof(float), channels & ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_POSITION))) ||
+        (st = grow((void **)&fb->surface, n * sizeof(int32_t), channels & ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_SURFACE_ID))) ||
+        (st = grow((void **)&fb->mask, n, channels & ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_HIT_MASK))))
         return st;
     fb->width = w;
     fb->height = h;
@@ -48,6 +54,9 @@ void isocast__fb_free(isocast__framebuffer *fb)
     free(fb->depth);
     free(fb->normal);
     free(fb->cell);
+    free(fb->position);
+    free(fb->surface);
+    free(fb->mask);
     memset(fb, 0, sizeof *fb);
 }
 
@@ -57,4 +66,7 @@ void isocast__fb_clear_pixel(isocast__framebuffer *fb, size_t i, const uint8_t b
     if (fb->depth) fb->depth[i] = INFINITY;
     if (fb->normal) fb->normal[3 * i] = fb->normal[3 * i + 1] = fb->normal[3 * i + 2] = 0.0f;
     if (fb->cell) fb->cell[i] = UINT32_MAX;
+    if (fb->position) fb->position[3 * i] = fb->position[3 * i + 1] = fb->position[3 * i + 2] = 0.0f;
+    if (fb->surface) fb->surface[i] = -1;
+    if (fb->mask) fb->mask[i] = 0;
 }

@@ -70,7 +70,7 @@ static int FN(differs)(REAL g, int ref_inside) { return (g >= (REAL)0) != (ref_i
  * the bracket is a few ulps wide and returns its far end (the first point of
  * the other class); otherwise the final secant estimate from the true ends. */
 static REAL FN(refine)(const REAL k[4], REAL sa, REAL ga, REAL sb, REAL gb, int ref_inside, int steps,
-                       int illinois, uint32_t *evals)
+                       int illinois, uint32_t *evals, double *bracket)
 {
     const REAL eps = (REAL)(sizeof(REAL) == 4 ? 1.1920929e-07 : 2.2204460492503131e-16);
     REAL wa = ga, wb = gb, s;
@@ -82,7 +82,7 @@ static REAL FN(refine)(const REAL k[4], REAL sa, REAL ga, REAL sb, REAL gb, int 
         if (!(s > sa && s < sb)) s = (REAL)0.5 * (sa + sb);
         gs = FN(horner)(k, s);
         (*evals)++;
-        if (gs == (REAL)0) return s;
+        if (gs == (REAL)0) { *bracket = 0.0; return s; }
         if (FN(differs)(gs, ref_inside)) {
             sb = s; gb = wb = gs;
             if (illinois && side == 1) wa *= (REAL)0.5;
@@ -93,6 +93,7 @@ static REAL FN(refine)(const REAL k[4], REAL sa, REAL ga, REAL sb, REAL gb, int 
             side = -1;
         }
     }
+    *bracket = (double)(sb - sa) + 4.0 * (double)eps;
     if (ga == (REAL)0) return sa;
     if (steps <= 0) return sb;
     s = ga != gb ? sa - ga * (sb - sa) / (gb - ga) : (REAL)0.5 * (sa + sb);
@@ -105,8 +106,9 @@ static int FN(solve)(const REAL g[8], const REAL a[3], const REAL e[3], int ref_
     REAL b[3], k[4], ex[2], s0, g0, s1, g1, gexit;
     int n, i;
     hit->evals = 1;
+    hit->bracket = 1.0;
     g0 = FN(trilerp)(g, a[0], a[1], a[2]);
-    if (FN(differs)(g0, ref_inside)) { hit->s = 0.0; hit->touch = 0; return 1; }  /* entered in the other class */
+    if (FN(differs)(g0, ref_inside)) { hit->s = 0.0; hit->touch = 0; hit->bracket = 0.0; return 1; }  /* entered in the other class */
     gexit = FN(trilerp)(g, e[0], e[1], e[2]);
     hit->evals++;
     if (sv->method == ISOCAST_INTERSECT_LINEAR) {
@@ -123,7 +125,7 @@ static int FN(solve)(const REAL g[8], const REAL a[3], const REAL e[3], int ref_
         /* a sign change between the ends is required: two roots in one cell are missed */
         if (!FN(differs)(gexit, ref_inside)) return 0;
         hit->s = (double)FN(refine)(k, (REAL)0, g0, (REAL)1, gexit, ref_inside, sv->steps > 0 ? sv->steps : 1,
-                                    0, &hit->evals);
+                                    0, &hit->evals, &hit->bracket);
         hit->touch = 0;
         return 1;
     }
@@ -134,7 +136,7 @@ static int FN(solve)(const REAL g[8], const REAL a[3], const REAL e[3], int ref_
         if (i < n) { g1 = FN(horner)(k, s1); hit->evals++; }
         else g1 = gexit;
         if (FN(differs)(g1, ref_inside)) {
-            hit->s = (double)FN(refine)(k, s0, g0, s1, g1, ref_inside, sv->steps, 1, &hit->evals);
+            hit->s = (double)FN(refine)(k, s0, g0, s1, g1, ref_inside, sv->steps, 1, &hit->evals, &hit->bracket);
             hit->touch = i < n && g1 == (REAL)0;
             return 1;
         }

@@ -266,6 +266,7 @@ void isocast__camera_ray(const isocast__camera *cam, double px, double py, doubl
  * s in [0,1] at which the class of g(a + s (e - a)) differs from ref_inside.    */
 typedef struct isocast__cell_hit {
     double   s;        /* local parameter of the hit in [0,1] */
+    double   bracket;  /* width in s of an interval known to hold the crossing */
     int      touch;    /* 1 if a tangency (no sign change) */
     uint32_t evals;    /* interpolant evaluations spent (a cost proxy) */
 } isocast__cell_hit;
@@ -320,6 +321,7 @@ typedef struct isocast__hit {
     double   g[8];                /* the hit cell's corners minus iso */
     int      surface;             /* which isovalue */
     int      cap;                 /* clip plane of a capped cut face, or -1 */
+    double   err;                 /* bound on |t - true crossing| (from the solver's bracket) */
 } isocast__hit;
 
 #define ISOCAST__MAX_ISOS 8
@@ -402,6 +404,8 @@ typedef struct isocast__phase1 {
     const isocast_index   *index;
     const isocast__camera *cam;
     isocast__iso_codes     codes;
+    int                    niso;          /* a block is a candidate if it holds any */
+    isocast__iso_codes     codes_v[ISOCAST__MAX_ISOS];
     isocast__lists        *lists;
     uint32_t row0, row1;          /* this thread's packet rows [row0, row1) */
     int      half_blocks;         /* adaptive: list the half-size children */
@@ -415,7 +419,7 @@ isocast_status isocast__lists_reserve(isocast__lists *l, uint32_t width, uint32_
 void isocast__lists_free(isocast__lists *l);
 /* Clears the lists of rows [row0, row1) and builds them. */
 void isocast__phase1_setup(isocast__phase1 *p, const isocast_index *x, const isocast__camera *cam,
-                           isocast__iso_codes codes, isocast__lists *lists, int half_blocks);
+                           const isocast__trace_ctx *isos, isocast__lists *lists, int half_blocks);
 void isocast__phase1_run(isocast__phase1 *p, uint32_t row0, uint32_t row1);
 /* Pixels per projected block edge at the volume centre: drives the adaptive size. */
 double isocast__block_pixels(const isocast_index *x, const isocast__camera *cam);
@@ -454,6 +458,46 @@ void isocast__hit_normal(const isocast_index *x, double iso, int method, const i
 void isocast__shade_diffuse(const isocast__shade_params *sp, const float n[3], const double dir_world[3],
                             uint8_t rgba[4]);
 
+/* ---- effects.c: the shading a scene asks for, beyond the base diffuse headlight ------ */
+#define ISOCAST__MAX_LIGHTS 8
+
+typedef struct isocast__light {
+    int    type;                  /* isocast_light_type */
+    double vec[3];                /* unit travel direction, or position */
+    double color[3];
+    int    shadows;
+} isocast__light;
+
+typedef struct isocast__surface {
+    double value, color[3], opacity;
+} isocast__surface;
+
+typedef struct isocast__effects {
+    int    nlights;
+    isocast__light lights[ISOCAST__MAX_LIGHTS];
+    int    nsurf;                 /* >= 1: surf[0] is ISOVALUE/SURFACE_COLOR by default */
+    isocast__surface surf[ISOCAST__MAX_ISOS];
+    int    normal_method;
+    double ambient, specular, shininess;
+    int    ao_samples;
+    double ao_radius;
+    uint32_t ao_seed;
+    double clip[ISOCAST__MAX_CLIP][4];   /* the planes, for cap normals */
+} isocast__effects;
+
+/* Where a secondary ray leaves a hit: off the surface toward `toward` (unit,
+ * world) by a bound derived from the hit's error, so the ray neither starts
+ * behind the surface it leaves nor skips a nearby one. */
+void isocast__secondary_origin(const isocast_index *x, const isocast__hit *hit, const double p[3],
+                               const float n[3], const double toward[3], double org[3], double *tmin);
+/* 1 if a surface blocks the segment from org along dir within [tmin, tmax]. */
+int isocast__occluded(const isocast__trace_ctx *ctx, const double org[3], const double dir[3], double tmin,
+                      double tmax);
+/* Linear RGB of one hit lit by the scene's lights (shadows, specular, AO as asked). */
+void isocast__shade_effects(const isocast__effects *fx, const isocast__trace_ctx *ctx, const isocast__hit *hit,
+                            const double org[3], const double dir[3], uint32_t px, uint32_t py,
+                            const float n[3], double rgb[3]);
+
 /* ---- pool.c: a persistent pool of pthreads ----------------------------------------------- */
 typedef struct isocast__pool isocast__pool;
 typedef void (*isocast__job_fn)(void *ctx, uint32_t thread_index);
@@ -474,11 +518,15 @@ typedef struct isocast__framebuffer {
     float    *depth;
     float    *normal;
     uint32_t *cell;
+    float    *position;
+    int32_t  *surface;
+    uint8_t  *mask;
 } isocast__framebuffer;
 
 #define ISOCAST__ALL_CHANNELS (ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_COLOR) | \
     ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_DEPTH) | ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_NORMAL) | \
-    ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_CELL))
+    ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_CELL) | ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_POSITION) | \
+    ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_SURFACE_ID) | ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_HIT_MASK))
 
 isocast_status isocast__fb_resize(isocast__framebuffer *fb, uint32_t w, uint32_t h, int channels);
 void isocast__fb_free(isocast__framebuffer *fb);

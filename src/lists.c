@@ -61,7 +61,7 @@ void isocast__lists_free(isocast__lists *l)
 }
 
 void isocast__phase1_setup(isocast__phase1 *p, const isocast_index *x, const isocast__camera *cam,
-                           isocast__iso_codes codes, isocast__lists *lists, int half_blocks)
+                           const isocast__trace_ctx *isos, isocast__lists *lists, int half_blocks)
 {
     const isocast_volume *v = x->volume;
     double rel[3];
@@ -69,7 +69,9 @@ void isocast__phase1_setup(isocast__phase1 *p, const isocast_index *x, const iso
     memset(p, 0, sizeof *p);
     p->index = x;
     p->cam = cam;
-    p->codes = codes;
+    p->codes = isos->codes;
+    p->niso = isos->niso;
+    memcpy(p->codes_v, isos->codes_v, sizeof p->codes_v);
     p->lists = lists;
     p->half_blocks = half_blocks;
     /* world = origin + idx * spacing, so each image coordinate is affine in idx */
@@ -102,6 +104,25 @@ double isocast__block_pixels(const isocast_index *x, const isocast__camera *cam)
 }
 
 typedef struct { int32_t x0, y0, x1, y1; } rect;
+
+/* Candidates hold any of the frame's isovalues (one compare for one isovalue). */
+static int range_hits(const isocast__phase1 *p, isocast__range r)
+{
+    int j;
+    if (p->niso <= 1) return isocast__range_hits(r, p->codes);
+    for (j = 0; j < p->niso; j++)
+        if (isocast__range_hits(r, p->codes_v[j])) return 1;
+    return 0;
+}
+
+static int nibble_hits(const isocast__phase1 *p, isocast__range block, uint8_t nib)
+{
+    int j;
+    if (p->niso <= 1) return isocast__nibble_hits(nib, isocast__iso_to_nibbles(block, p->codes));
+    for (j = 0; j < p->niso; j++)
+        if (isocast__nibble_hits(nib, isocast__iso_to_nibbles(block, p->codes_v[j]))) return 1;
+    return 0;
+}
 
 /* Packet rectangle covering the projection of the cell box [lo, hi]; 0 if
  * nothing of it can be seen in this thread's rows. */
@@ -218,14 +239,13 @@ static void visit_block(isocast__phase1 *p, uint64_t id, const uint32_t b[3])
     {
         static const int has[3] = {1, 1, 1};
         const uint8_t *nib = x->block_nibbles + id * x->nodes_per_block;
-        isocast__iso_nibbles in = isocast__iso_to_nibbles(x->block_range[id], p->codes);
         double plane[3];
         int a, i, first;
         for (a = 0; a < 3; a++) plane[a] = (double)lo[a] + 0.5 * (double)x->block;
         first = near_octant(p, has, plane);
         for (i = 0; i < 8; i++) {
             int oct = i ^ first;
-            if (!isocast__nibble_hits(nib[oct], in)) continue;
+            if (!nibble_hits(p, x->block_range[id], nib[oct])) continue;
             isocast__entry_box(x, b, oct, lo, hi);
             if (project(p, lo, hi, &r)) append(p->lists, &r, ISOCAST__ENTRY(b, 1 + oct), (uint32_t)id);
         }
@@ -259,10 +279,10 @@ static void visit_node(isocast__phase1 *p, uint32_t ni)
             uint64_t id;
             for (a = 0; a < 3; a++) b[a] = nd->org[a] + (uint32_t)((oct >> a) & 1);
             id = isocast__block_id(x, b[0], b[1], b[2]);
-            if (isocast__range_hits(x->block_range[id], p->codes)) visit_block(p, id, b);
+            if (range_hits(p, x->block_range[id])) visit_block(p, id, b);
         } else {
             uint32_t ci = nd->first + isocast__popcount8(nd->mask & ((1u << oct) - 1u));
-            if (isocast__range_hits(x->nodes[ci].range, p->codes)) visit_node(p, ci);
+            if (range_hits(p, x->nodes[ci].range)) visit_node(p, ci);
         }
     }
 }
@@ -274,6 +294,6 @@ void isocast__phase1_run(isocast__phase1 *p, uint32_t row0, uint32_t row1)
     p->row0 = row0;
     p->row1 = row1;
     if (row1 > row0) memset(l->count + (size_t)row0 * l->pw, 0, (size_t)(row1 - row0) * l->pw * sizeof *l->count);
-    if (row1 <= row0 || !x->num_blocks || !isocast__range_hits(x->nodes[0].range, p->codes)) return;
+    if (row1 <= row0 || !x->num_blocks || !range_hits(p, x->nodes[0].range)) return;
     visit_node(p, 0);
 }

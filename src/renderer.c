@@ -25,7 +25,21 @@ typedef struct settings {
     double  surface[3], background[3], ambient;
     int32_t k, packet, adaptive, curve, schedule;
     int32_t method, steps, precision;
+    /* the scene */
+    int32_t nlights, nsurf, nclip, clip_box, clip_cap, ao_samples, ao_seed, max_layers, gradient;
+    isocast__light lights[ISOCAST__MAX_LIGHTS];
+    isocast__surface surf[ISOCAST__MAX_ISOS];
+    double  clip[ISOCAST__MAX_CLIP][4], box_lo[3], box_hi[3];
+    double  specular, shininess, ao_radius, fog_start, fog_end, fog_color[3], bg_bottom[3];
 } settings;
+
+/* The frame plan: the stages this frame runs, chosen once from the scene. */
+typedef struct plan {
+    uint32_t stages;
+    int base;              /* one surface, one headlight, nothing else: the short path */
+    int multi, layers, cap, shade, normals, fog, gradient;
+    int secondary;         /* shadow and AO rays per shaded hit */
+} plan;
 
 enum { STATE_IDLE = 0, STATE_RUNNING = 1, STATE_DELIVERING = 2 };
 
@@ -76,6 +90,8 @@ struct isocast_renderer {
     isocast__schedule sched;
     int               half_blocks;
     uint32_t          next_group;   /* atomic */
+    plan              plan;
+    isocast__effects  fx;
 };
 
 /* ---------------------------------------------------------------- defaults --- */
@@ -101,6 +117,10 @@ static void default_settings(settings *s, const isocast_index *x)
     s->method = ISOCAST_INTERSECT_MARMITT;
     s->steps = 2;
     s->precision = ISOCAST_PRECISION_FLOAT;
+    s->clip_cap = 1;
+    s->shininess = 32.0;
+    s->ao_radius = 8.0 * v->spacing[0];
+    s->max_layers = 4;
     s->surface[0] = 0.9; s->surface[1] = 0.85; s->surface[2] = 0.75;
     s->ambient = 0.1;
 }
@@ -128,6 +148,80 @@ static void orbit(settings *s, const isocast_volume *v, double phi_deg, double t
     s->projection = ISOCAST_PROJECTION_PERSPECTIVE;
 }
 
+/* -------------------------------------------------------------------- plan --- */
+
+static int any_shadows(const settings *s)
+{
+    int l;
+    for (l = 0; l < s->nlights; l++)
+        if (s->lights[l].shadows) return 1;
+    return 0;
+}
+
+static void make_plan(const settings *s, plan *p)
+{
+    int color = (s->channels & ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_COLOR)) != 0, j;
+    memset(p, 0, sizeof *p);
+    p->multi = s->nsurf > 1;
+    for (j = 0; j < s->nsurf; j++)
+        if (s->surf[j].opacity < 1.0 && s->max_layers > 1) p->layers = 1;
+    p->cap = (s->nclip > 0 || s->clip_box) && s->clip_cap;
+    p->shade = color;
+    p->normals = color || (s->channels & ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_NORMAL));
+    p->fog = color && s->fog_end > s->fog_start;
+    p->gradient = color && s->gradient;
+    if (color) p->secondary = (s->ao_samples > 0 ? s->ao_samples : 0);
+    if (color)
+        for (j = 0; j < s->nlights; j++) p->secondary += s->lights[j].shadows != 0;
+    p->base = !p->multi && !p->layers && !p->cap && !p->fog && !(color && (s->nlights > 0 ||
+              s->specular > 0.0 || s->ao_samples > 0 || s->nsurf > 0));
+    p->stages = ISOCAST_STAGE_TRACE;
+    if (p->multi) p->stages |= ISOCAST_STAGE_MULTI_ISO;
+    if (p->layers && color) p->stages |= ISOCAST_STAGE_LAYERS;
+    if (s->nclip > 0 || s->clip_box) p->stages |= ISOCAST_STAGE_CLIP;
+    if (p->cap) p->stages |= ISOCAST_STAGE_CAP;
+    if (p->normals) p->stages |= ISOCAST_STAGE_NORMALS;
+    if (color) p->stages |= ISOCAST_STAGE_SHADE;
+    if (color && s->nlights > 0) p->stages |= ISOCAST_STAGE_LIGHTS;
+    if (color && s->specular > 0.0) p->stages |= ISOCAST_STAGE_SPECULAR;
+    if (color && any_shadows(s)) p->stages |= ISOCAST_STAGE_SHADOWS;
+    if (color && s->ao_samples > 0) p->stages |= ISOCAST_STAGE_AO;
+    if (p->fog) p->stages |= ISOCAST_STAGE_FOG;
+    if (p->gradient) p->stages |= ISOCAST_STAGE_GRADIENT;
+}
+
+/* The effects' view of the scene, and the isovalues the traversal looks for. */
+static void make_effects(const settings *s, isocast__effects *fx)
+{
+    int j;
+    memset(fx, 0, sizeof *fx);
+    fx->normal_method = s->normal_method;
+    fx->ambient = s->ambient;
+    fx->specular = s->specular;
+    fx->shininess = s->shininess;
+    fx->ao_samples = s->ao_samples;
+    fx->ao_radius = s->ao_radius;
+    fx->ao_seed = (uint32_t)s->ao_seed;
+    if (s->nlights > 0) {
+        fx->nlights = s->nlights;
+        memcpy(fx->lights, s->lights, sizeof fx->lights);
+    } else {
+        fx->nlights = 1;
+        fx->lights[0].type = ISOCAST_LIGHT_HEADLIGHT;
+        fx->lights[0].color[0] = fx->lights[0].color[1] = fx->lights[0].color[2] = 1.0;
+    }
+    if (s->nsurf > 0) {
+        fx->nsurf = s->nsurf;
+        memcpy(fx->surf, s->surf, sizeof fx->surf);
+    } else {
+        fx->nsurf = 1;
+        fx->surf[0].value = s->iso;
+        for (j = 0; j < 3; j++) fx->surf[0].color[j] = s->surface[j];
+        fx->surf[0].opacity = 1.0;
+    }
+    memcpy(fx->clip, s->clip, sizeof fx->clip);
+}
+
 /* ------------------------------------------------------------------ frames --- */
 
 static void emit(isocast_renderer *r, isocast_frame_event ev, isocast_status st)
@@ -152,19 +246,33 @@ static void emit(isocast_renderer *r, isocast_frame_event ev, isocast_status st)
     if (r->fn(&info, r->user_data) != 0) __atomic_store_n(&r->cancel, 1, __ATOMIC_RELAXED);
 }
 
-static void shade_pixel(isocast_renderer *r, size_t i, const isocast__hit *hit, const double dir[3],
-                        int need_normal)
+/* The channels that describe the hit itself (not its colour or normal). */
+static void write_hit_channels(isocast_renderer *r, size_t i, const isocast__hit *hit, const double org[3],
+                               const double dir[3])
+{
+    isocast__framebuffer *fb = &r->fb;
+    if (fb->depth) fb->depth[i] = (float)hit->t;
+    if (fb->cell) {
+        const uint32_t *c = r->index->cells;
+        fb->cell[i] = (uint32_t)(hit->cell[0] + (uint64_t)c[0] * (hit->cell[1] + (uint64_t)c[1] * hit->cell[2]));
+    }
+    if (fb->surface) fb->surface[i] = hit->surface;
+    if (fb->mask) fb->mask[i] = 1;
+    if (fb->position) {
+        int a;
+        for (a = 0; a < 3; a++) fb->position[3 * i + a] = (float)(org[a] + hit->t * dir[a]);
+    }
+}
+
+static void shade_pixel(isocast_renderer *r, size_t i, const isocast__hit *hit, const double org[3],
+                        const double dir[3], int need_normal)
 {
     isocast__framebuffer *fb = &r->fb;
     float n[3] = {0.0f, 0.0f, 0.0f};
     if (need_normal) isocast__hit_normal(r->index, r->frame.iso, r->frame.normal_method, hit, dir, n);
     if (fb->rgba) isocast__shade_diffuse(&r->shade, n, dir, fb->rgba + 4 * i);
-    if (fb->depth) fb->depth[i] = (float)hit->t;
     if (fb->normal) { fb->normal[3 * i] = n[0]; fb->normal[3 * i + 1] = n[1]; fb->normal[3 * i + 2] = n[2]; }
-    if (fb->cell) {
-        const uint32_t *c = r->index->cells;
-        fb->cell[i] = (uint32_t)(hit->cell[0] + (uint64_t)c[0] * (hit->cell[1] + (uint64_t)c[1] * hit->cell[2]));
-    }
+    write_hit_channels(r, i, hit, org, dir);
 }
 
 /* The pixel rectangle of tile `tile` (row-major tile index). */
@@ -178,12 +286,134 @@ static void tile_rect(const isocast_renderer *r, uint32_t tile, uint32_t *x0, ui
     *y1 = *y0 + T < H ? *y0 + T : H;
 }
 
+/* The first crossing from the ray's start: the packet's list in hybrid mode,
+ * else the standard traversal. */
+static int trace_primary(const isocast_renderer *r, const isocast__trace_ctx *ctx, thread_slot *slot,
+                         const isocast__ray *ray, const isocast__entry *entries, uint32_t n, isocast__hit *hit)
+{
+    if (r->frame.mode != ISOCAST_MODE_HYBRID) return isocast__trace_standard(ctx, ray, hit);
+    if (n == 0) return 0;
+    return isocast__cast_list(ctx, ray, entries, n, n == r->lists.k, hit, &slot->hybrid);
+}
+
+/* A ray entering the kept region through a clip inside the solid sees the cut
+ * face: a hit at t0 on the innermost surface whose solid holds the start. */
+static int cap_hit(const isocast_renderer *r, const isocast__trace_ctx *ctx, const isocast__ray *ray,
+                   isocast__hit *hit)
+{
+    int j, best = -1, a;
+    if (ctx->niso > 1) {
+        for (j = 0; j < ctx->niso; j++)
+            if (((ray->ref_mask >> j) & 1u) && (best < 0 || r->fx.surf[j].value > r->fx.surf[best].value)) best = j;
+    } else if (ray->ref_inside) {
+        best = 0;
+    }
+    if (best < 0) return 0;
+    memset(hit, 0, sizeof *hit);
+    hit->t = ray->t0;
+    hit->surface = best;
+    hit->cap = ray->clip_entry;
+    for (a = 0; a < 3; a++) {
+        double q = floor(ray->o[a] + ray->t0 * ray->d[a]);
+        if (q < 0.0) q = 0.0;
+        if (q > (double)r->index->cells[a] - 1.0) q = (double)r->index->cells[a] - 1.0;
+        hit->cell[a] = (uint32_t)q;
+    }
+    return 1;
+}
+
+/* Facing normal of a hit: the clip's own for a cut face. */
+static void full_normal(const isocast_renderer *r, const isocast__hit *hit, const double dir[3], float n[3])
+{
+    double c[3];
+    int a;
+    if (hit->cap < 0) {
+        isocast__hit_normal(r->index, r->frame.iso, r->frame.normal_method, hit, dir, n);
+        return;
+    }
+    if (hit->cap < ISOCAST__MAX_CLIP) for (a = 0; a < 3; a++) c[a] = r->fx.clip[hit->cap][a];
+    else for (a = 0; a < 3; a++) c[a] = a == hit->cap - ISOCAST__MAX_CLIP ? 1.0 : 0.0;
+    {
+        double len = sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+        double dd = c[0] * dir[0] + c[1] * dir[1] + c[2] * dir[2];
+        for (a = 0; a < 3; a++) n[a] = (float)((dd > 0.0 ? -c[a] : c[a]) / (len > 0.0 ? len : 1.0));
+    }
+}
+
+/* The background of row py (a vertical gradient when asked). */
+static void background_rgb(const isocast_renderer *r, uint32_t py, double bg[3])
+{
+    double w = r->frame.height > 1 ? (double)py / (double)(r->frame.height - 1) : 0.0;
+    int a;
+    for (a = 0; a < 3; a++)
+        bg[a] = r->plan.gradient ? (1.0 - w) * r->frame.background[a] + w * r->frame.bg_bottom[a] : r->frame.background[a];
+}
+
+static uint8_t to8(double c) { return (uint8_t)((c <= 0.0 ? 0.0 : (c >= 1.0 ? 1.0 : c)) * 255.0 + 0.5); }
+
+/* Every stage the plan asks for: several lights, shadows, AO, translucent
+ * layers composited front to back, fog. */
+static void shade_full(isocast_renderer *r, const isocast__trace_ctx *ctx, thread_slot *slot, size_t i, uint32_t px,
+                       uint32_t py, isocast__ray *ray, isocast__hit *hit, const double org[3], const double dir[3],
+                       const isocast__entry *entries, uint32_t n)
+{
+    isocast__framebuffer *fb = &r->fb;
+    isocast__hit first = *hit;
+    float n0[3] = {0.0f, 0.0f, 0.0f};
+    double acc[3] = {0.0, 0.0, 0.0}, acc_a = 0.0;
+    int layer, a;
+    for (layer = 0;; layer++) {
+        float nv[3] = {0.0f, 0.0f, 0.0f};
+        double c[3] = {0.0, 0.0, 0.0}, alpha = 1.0;
+        if (r->plan.normals) full_normal(r, hit, dir, nv);
+        if (layer == 0) memcpy(n0, nv, sizeof n0);
+        if (!fb->rgba) break;
+        isocast__shade_effects(&r->fx, ctx, hit, org, dir, px, py, nv, c);
+        if (r->plan.layers) alpha = r->fx.surf[hit->surface].opacity;
+        for (a = 0; a < 3; a++) acc[a] += (1.0 - acc_a) * alpha * c[a];
+        acc_a += (1.0 - acc_a) * alpha;
+        if (!r->plan.layers || layer + 1 >= r->frame.max_layers || acc_a >= 0.999) break;
+        /* continue just past this layer: 2 err clears the crossing found */
+        if (!isocast__ray_restart(ctx, ray, hit->t + 2.0 * hit->err + 1e-9 * (fabs(hit->t) + 1.0))) break;
+        if (!trace_primary(r, ctx, slot, ray, entries, n, hit)) break;
+    }
+    if (fb->rgba) {
+        double bg[3], fog = 0.0;
+        if (r->plan.fog) {
+            fog = (first.t - r->frame.fog_start) / (r->frame.fog_end - r->frame.fog_start);
+            fog = fog < 0.0 ? 0.0 : (fog > 1.0 ? 1.0 : fog);
+        }
+        background_rgb(r, py, bg);
+        for (a = 0; a < 3; a++) {
+            double c = (1.0 - fog) * acc[a] + fog * acc_a * r->frame.fog_color[a];
+            fb->rgba[4 * i + a] = to8(c + (1.0 - acc_a) * bg[a]);
+        }
+        fb->rgba[4 * i + 3] = r->plan.gradient ? 255 : to8(acc_a);
+    }
+    if (fb->normal) { fb->normal[3 * i] = n0[0]; fb->normal[3 * i + 1] = n0[1]; fb->normal[3 * i + 2] = n0[2]; }
+    write_hit_channels(r, i, &first, org, dir);
+}
+
+static void clear_pixel(isocast_renderer *r, size_t i, uint32_t py)
+{
+    if (r->plan.gradient) {
+        double bg[3];
+        uint8_t b8[4];
+        int a;
+        background_rgb(r, py, bg);
+        for (a = 0; a < 3; a++) b8[a] = to8(bg[a]);
+        b8[3] = 255;                              /* a gradient is an opaque backdrop */
+        isocast__fb_clear_pixel(&r->fb, i, b8);
+        return;
+    }
+    isocast__fb_clear_pixel(&r->fb, i, r->background8);
+}
+
 /* One primary ray: the standard traversal, or the packet's list in hybrid mode. */
-static void render_pixel(isocast_renderer *r, const isocast__trace_ctx *ctx, thread_slot *slot,
+static void render_pixel(isocast_renderer *r, isocast__trace_ctx *ctx, thread_slot *slot,
                          uint32_t px, uint32_t py)
 {
     size_t i = (size_t)py * (uint32_t)r->frame.width + px;
-    int need_normal = (r->fb.rgba != NULL) || (r->fb.normal != NULL);
     const isocast__entry *entries = NULL;
     uint32_t n = 0;
     double org[3], dir[3];
@@ -194,27 +424,29 @@ static void render_pixel(isocast_renderer *r, const isocast__trace_ctx *ctx, thr
         const isocast__lists *l = &r->lists;
         size_t pk = (size_t)(py / l->packet) * l->pw + px / l->packet;
         n = l->count[pk];
-        if (n == 0) { isocast__fb_clear_pixel(&r->fb, i, r->background8); return; }   /* no ray at all */
+        /* no ray at all, unless a cut face may show where no surface was listed */
+        if (n == 0 && !r->plan.cap) { clear_pixel(r, i, py); return; }
         entries = l->entries + pk * l->k;
     }
     isocast__camera_ray(&r->cam, px, py, org, dir);
     if (!isocast__ray_setup(ctx, org, dir, 0.0, INFINITY, &ray)) {
-        isocast__fb_clear_pixel(&r->fb, i, r->background8);
+        clear_pixel(r, i, py);
         return;
     }
     ctx->count->rays++;
-    found = entries ? isocast__cast_list(ctx, &ray, entries, n, n == r->lists.k, &hit, &slot->hybrid)
-                    : isocast__trace_standard(ctx, &ray, &hit);
-    if (found) {
-        ctx->count->hits++;
-        shade_pixel(r, i, &hit, dir, need_normal);
-    } else {
+    found = (r->plan.cap && ray.clip_entry >= 0 && cap_hit(r, ctx, &ray, &hit)) ||
+            trace_primary(r, ctx, slot, &ray, entries, n, &hit);
+    if (!found) {
         ctx->count->misses++;
-        isocast__fb_clear_pixel(&r->fb, i, r->background8);
+        clear_pixel(r, i, py);
+        return;
     }
+    ctx->count->hits++;
+    if (r->plan.base) shade_pixel(r, i, &hit, org, dir, r->plan.normals);
+    else shade_full(r, ctx, slot, i, px, py, &ray, &hit, org, dir, entries, n);
 }
 
-static void render_tile(isocast_renderer *r, const isocast__trace_ctx *ctx, thread_slot *slot, uint32_t tile)
+static void render_tile(isocast_renderer *r, isocast__trace_ctx *ctx, thread_slot *slot, uint32_t tile)
 {
     uint32_t x0, y0, x1, y1, px, py;
     tile_rect(r, tile, &x0, &y0, &x1, &y1);
@@ -233,7 +465,19 @@ static void maybe_progress(isocast_renderer *r)
 
 static void trace_ctx_init(const isocast_renderer *r, isocast__trace_ctx *ctx, thread_slot *slot)
 {
+    const settings *s = &r->frame;
     isocast__trace_ctx_init(ctx, r->index, r->frame.iso, &slot->count);
+    if (s->nsurf > 0) {
+        double isos[ISOCAST__MAX_ISOS];
+        int j;
+        for (j = 0; j < s->nsurf; j++) isos[j] = s->surf[j].value;
+        isocast__trace_set_isos(ctx, r->index, isos, s->nsurf);
+    }
+    ctx->nclip = s->nclip;
+    memcpy(ctx->clip, s->clip, sizeof s->clip);
+    ctx->clip_box = s->clip_box;
+    memcpy(ctx->box_lo, s->box_lo, sizeof ctx->box_lo);
+    memcpy(ctx->box_hi, s->box_hi, sizeof ctx->box_hi);
     ctx->solver.method = r->frame.method;
     ctx->solver.steps = r->frame.steps;
     ctx->solver.precision = r->frame.precision;
@@ -268,9 +512,10 @@ static void phase1_job(void *p, uint32_t thread)
     uint32_t threads = isocast__pool_size(r->pool), ph = r->lists.ph;
     uint32_t row0 = (uint32_t)((uint64_t)ph * thread / threads), row1 = (uint32_t)((uint64_t)ph * (thread + 1) / threads);
     isocast__phase1 p1;
+    isocast__trace_ctx isos;
     double t0 = isocast__now_ms();
-    isocast__phase1_setup(&p1, r->index, &r->cam, isocast__iso_to_codes(r->index, r->frame.iso), &r->lists,
-                          r->half_blocks);
+    trace_ctx_init(r, &isos, slot);
+    isocast__phase1_setup(&p1, r->index, &r->cam, &isos, &r->lists, r->half_blocks);
     isocast__phase1_run(&p1, row0, row1);
     slot->nodes_visited = p1.nodes_visited;
     slot->blocks_projected = p1.blocks_projected;
@@ -345,6 +590,8 @@ static isocast_status prepare_frame(isocast_renderer *r)
         r->background8[i] = (uint8_t)(s->background[i] * 255.0 + 0.5);
     }
     r->background8[3] = 0;
+    make_plan(s, &r->plan);
+    make_effects(s, &r->fx);
     r->tile = s->tile ? (uint32_t)s->tile : (s->mode == ISOCAST_MODE_HYBRID ? 8u : 16u);
     r->tiles_x = ((uint32_t)s->width + r->tile - 1u) / r->tile;
     r->tiles_y = ((uint32_t)s->height + r->tile - 1u) / r->tile;
@@ -642,6 +889,23 @@ isocast_status isocast_renderer_set_int(isocast_renderer *r, isocast_param p, in
             st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "precision %d is unknown", value);
         else s->precision = value;
         break;
+    case ISOCAST_PARAM_AO_SAMPLES:
+        if (value < 0 || value > 256) st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "AO samples %d: use 0..256", value);
+        else s->ao_samples = value;
+        break;
+    case ISOCAST_PARAM_AO_SEED: s->ao_seed = value; break;
+    case ISOCAST_PARAM_MAX_LAYERS:
+        if (value < 1 || value > 16) st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "max layers %d: use 1..16", value);
+        else s->max_layers = value;
+        break;
+    case ISOCAST_PARAM_CLIP_BOX:
+    case ISOCAST_PARAM_CLIP_CAP:
+    case ISOCAST_PARAM_BACKGROUND_GRADIENT:
+        if (value != 0 && value != 1) st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "parameter %d: use 0 or 1", (int)p);
+        else if (p == ISOCAST_PARAM_CLIP_BOX) s->clip_box = value;
+        else if (p == ISOCAST_PARAM_CLIP_CAP) s->clip_cap = value;
+        else s->gradient = value;
+        break;
     case ISOCAST_PARAM_SCHEDULE:
         if (value < ISOCAST_SCHEDULE_GROUPS || value > ISOCAST_SCHEDULE_DYNAMIC)
             st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "schedule %d is unknown", value);
@@ -691,6 +955,24 @@ isocast_status isocast_renderer_set_double(isocast_renderer *r, isocast_param p,
             st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "ambient %g: use 0..1", value);
         else s->ambient = value;
         break;
+    case ISOCAST_PARAM_SPECULAR:
+        if (!(value >= 0.0 && value <= 16.0)) st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "specular %g: use 0..16", value);
+        else s->specular = value;
+        break;
+    case ISOCAST_PARAM_SHININESS:
+        if (!(value >= 1.0 && value <= 4096.0)) st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "shininess %g: use 1..4096", value);
+        else s->shininess = value;
+        break;
+    case ISOCAST_PARAM_AO_RADIUS:
+        if (!(value > 0.0) || !isfinite(value)) st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "AO radius %g must be positive", value);
+        else s->ao_radius = value;
+        break;
+    case ISOCAST_PARAM_FOG_START:
+    case ISOCAST_PARAM_FOG_END:
+        if (!isfinite(value) || value < 0.0) st = isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "fog distance %g must be >= 0", value);
+        else if (p == ISOCAST_PARAM_FOG_START) s->fog_start = value;
+        else s->fog_end = value;
+        break;
     default:
         st = wrong_type(p, "float");
     }
@@ -720,6 +1002,10 @@ isocast_status isocast_renderer_set_vec3(isocast_renderer *r, isocast_param p, i
     case ISOCAST_PARAM_CAMERA_UP:        dst = r->staged.up; break;
     case ISOCAST_PARAM_SURFACE_COLOR:    dst = r->staged.surface; color = 1; break;
     case ISOCAST_PARAM_BACKGROUND_COLOR: dst = r->staged.background; color = 1; break;
+    case ISOCAST_PARAM_BACKGROUND_BOTTOM: dst = r->staged.bg_bottom; color = 1; break;
+    case ISOCAST_PARAM_FOG_COLOR:        dst = r->staged.fog_color; color = 1; break;
+    case ISOCAST_PARAM_CLIP_BOX_MIN:     dst = r->staged.box_lo; break;
+    case ISOCAST_PARAM_CLIP_BOX_MAX:     dst = r->staged.box_hi; break;
     default: st = wrong_type(p, "vec3");
     }
     if (dst && color)
@@ -755,6 +1041,12 @@ isocast_status isocast_renderer_get_int(isocast_renderer *r, isocast_param p, in
     case ISOCAST_PARAM_HYBRID_ADAPTIVE:   *out = s->adaptive; break;
     case ISOCAST_PARAM_TILE_CURVE:        *out = s->curve; break;
     case ISOCAST_PARAM_SCHEDULE:          *out = s->schedule; break;
+    case ISOCAST_PARAM_AO_SAMPLES:        *out = s->ao_samples; break;
+    case ISOCAST_PARAM_AO_SEED:           *out = s->ao_seed; break;
+    case ISOCAST_PARAM_MAX_LAYERS:        *out = s->max_layers; break;
+    case ISOCAST_PARAM_CLIP_BOX:          *out = s->clip_box; break;
+    case ISOCAST_PARAM_CLIP_CAP:          *out = s->clip_cap; break;
+    case ISOCAST_PARAM_BACKGROUND_GRADIENT: *out = s->gradient; break;
     case ISOCAST_PARAM_INTERSECT_METHOD:  *out = s->method; break;
     case ISOCAST_PARAM_INTERSECT_STEPS:   *out = s->steps; break;
     case ISOCAST_PARAM_PRECISION:         *out = s->precision; break;
@@ -785,6 +1077,11 @@ isocast_status isocast_renderer_get_double(isocast_renderer *r, isocast_param p,
     case ISOCAST_PARAM_CAMERA_FOVY:         *out = s->fovy; break;
     case ISOCAST_PARAM_CAMERA_ORTHO_HEIGHT: *out = s->ortho_height; break;
     case ISOCAST_PARAM_AMBIENT:             *out = s->ambient; break;
+    case ISOCAST_PARAM_SPECULAR:            *out = s->specular; break;
+    case ISOCAST_PARAM_SHININESS:           *out = s->shininess; break;
+    case ISOCAST_PARAM_AO_RADIUS:           *out = s->ao_radius; break;
+    case ISOCAST_PARAM_FOG_START:           *out = s->fog_start; break;
+    case ISOCAST_PARAM_FOG_END:             *out = s->fog_end; break;
     default: st = wrong_type(p, "float");
     }
     pthread_mutex_unlock(&r->lock);
@@ -815,6 +1112,10 @@ isocast_status isocast_renderer_get_vec3(isocast_renderer *r, isocast_param p, i
     case ISOCAST_PARAM_CAMERA_UP:        src = r->staged.up; break;
     case ISOCAST_PARAM_SURFACE_COLOR:    src = r->staged.surface; break;
     case ISOCAST_PARAM_BACKGROUND_COLOR: src = r->staged.background; break;
+    case ISOCAST_PARAM_BACKGROUND_BOTTOM: src = r->staged.bg_bottom; break;
+    case ISOCAST_PARAM_FOG_COLOR:        src = r->staged.fog_color; break;
+    case ISOCAST_PARAM_CLIP_BOX_MIN:     src = r->staged.box_lo; break;
+    case ISOCAST_PARAM_CLIP_BOX_MAX:     src = r->staged.box_hi; break;
     default: st = wrong_type(p, "vec3");
     }
     if (src) { out->x = (float)src[0]; out->y = (float)src[1]; out->z = (float)src[2]; }
@@ -831,6 +1132,118 @@ isocast_status isocast_renderer_set_orbit(isocast_renderer *r, float phi_deg, fl
     orbit(&r->staged, r->index->volume, phi_deg, theta_deg, zoom);
     pthread_mutex_unlock(&r->lock);
     return ISOCAST_OK;
+}
+
+/* ------------------------------------------------------------------- scene --- */
+
+static int unit_color(isocast_vec3f c) { return c.x >= 0.0f && c.x <= 1.0f && c.y >= 0.0f && c.y <= 1.0f && c.z >= 0.0f && c.z <= 1.0f; }
+
+isocast_status isocast_renderer_set_lights(isocast_renderer *r, const isocast_light *lights, uint32_t count,
+                                           size_t element_size)
+{
+    isocast__light l[ISOCAST__MAX_LIGHTS];
+    uint32_t i;
+    if (!r) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "renderer is NULL");
+    if (count > ISOCAST__MAX_LIGHTS) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "%u lights: at most %d", count, ISOCAST__MAX_LIGHTS);
+    if (count && (!lights || element_size < sizeof(isocast_light)))
+        return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "lights NULL or element_size %zu < %zu", element_size, sizeof(isocast_light));
+    memset(l, 0, sizeof l);
+    for (i = 0; i < count; i++) {
+        const isocast_light *in = (const isocast_light *)(const void *)((const char *)lights + i * element_size);
+        double v[3] = {in->vector.x, in->vector.y, in->vector.z}, len = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        int a;
+        if (in->type < ISOCAST_LIGHT_HEADLIGHT || in->type > ISOCAST_LIGHT_POINT)
+            return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "light %u: unknown type %d", i, (int)in->type);
+        if (!isfinite(len) || (in->type == ISOCAST_LIGHT_DIRECTIONAL && !(len > 0.0)))
+            return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "light %u: bad vector", i);
+        if (!(in->color.x >= 0.0f && in->color.y >= 0.0f && in->color.z >= 0.0f) || !isfinite(in->color.x + in->color.y + in->color.z))
+            return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "light %u: colour must be finite and >= 0", i);
+        l[i].type = in->type;
+        for (a = 0; a < 3; a++) l[i].vec[a] = in->type == ISOCAST_LIGHT_DIRECTIONAL ? v[a] / len : v[a];
+        l[i].color[0] = in->color.x; l[i].color[1] = in->color.y; l[i].color[2] = in->color.z;
+        l[i].shadows = in->cast_shadows != 0;
+    }
+    pthread_mutex_lock(&r->lock);
+    memcpy(r->staged.lights, l, sizeof l);
+    r->staged.nlights = (int32_t)count;
+    pthread_mutex_unlock(&r->lock);
+    return ISOCAST_OK;
+}
+
+isocast_status isocast_renderer_set_isosurfaces(isocast_renderer *r, const isocast_isosurface *surfaces,
+                                                uint32_t count, size_t element_size)
+{
+    isocast__surface sf[ISOCAST__MAX_ISOS];
+    uint32_t i;
+    if (!r) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "renderer is NULL");
+    if (count > ISOCAST__MAX_ISOS) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "%u isosurfaces: at most %d", count, ISOCAST__MAX_ISOS);
+    if (count && (!surfaces || element_size < sizeof(isocast_isosurface)))
+        return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "surfaces NULL or element_size %zu < %zu", element_size, sizeof(isocast_isosurface));
+    memset(sf, 0, sizeof sf);
+    for (i = 0; i < count; i++) {
+        const isocast_isosurface *in = (const isocast_isosurface *)(const void *)((const char *)surfaces + i * element_size);
+        if (!isfinite(in->value)) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "isosurface %u: value must be finite", i);
+        if (!unit_color(in->color)) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "isosurface %u: colour must be in 0..1", i);
+        if (!(in->opacity > 0.0f && in->opacity <= 1.0f)) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "isosurface %u: opacity must be in (0, 1]", i);
+        sf[i].value = in->value;
+        sf[i].color[0] = in->color.x; sf[i].color[1] = in->color.y; sf[i].color[2] = in->color.z;
+        sf[i].opacity = in->opacity;
+    }
+    pthread_mutex_lock(&r->lock);
+    memcpy(r->staged.surf, sf, sizeof sf);
+    r->staged.nsurf = (int32_t)count;
+    if (count) r->staged.iso = sf[0].value;
+    pthread_mutex_unlock(&r->lock);
+    return ISOCAST_OK;
+}
+
+isocast_status isocast_renderer_set_clip_planes(isocast_renderer *r, const float *planes, uint32_t count)
+{
+    double c[ISOCAST__MAX_CLIP][4];
+    uint32_t i;
+    if (!r) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "renderer is NULL");
+    if (count > ISOCAST__MAX_CLIP) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "%u clip planes: at most %d", count, ISOCAST__MAX_CLIP);
+    if (count && !planes) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "planes is NULL");
+    memset(c, 0, sizeof c);
+    for (i = 0; i < count; i++) {
+        int a;
+        double len = 0.0;
+        for (a = 0; a < 4; a++) {
+            c[i][a] = planes[4 * i + a];
+            if (!isfinite(c[i][a])) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "clip plane %u is not finite", i);
+        }
+        len = sqrt(c[i][0] * c[i][0] + c[i][1] * c[i][1] + c[i][2] * c[i][2]);
+        if (!(len > 0.0)) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "clip plane %u has no normal", i);
+    }
+    pthread_mutex_lock(&r->lock);
+    memcpy(r->staged.clip, c, sizeof c);
+    r->staged.nclip = (int32_t)count;
+    pthread_mutex_unlock(&r->lock);
+    return ISOCAST_OK;
+}
+
+isocast_status isocast_renderer_get_plan(isocast_renderer *r, isocast_frame_plan *out)
+{
+    isocast_frame_plan fp;
+    plan p;
+    settings s;
+    int j;
+    if (!r) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "renderer is NULL");
+    pthread_mutex_lock(&r->lock);
+    s = r->staged;
+    pthread_mutex_unlock(&r->lock);
+    make_plan(&s, &p);
+    memset(&fp, 0, sizeof fp);
+    fp.size = sizeof fp;
+    fp.stages = p.stages;
+    fp.num_isosurfaces = s.nsurf > 0 ? (uint32_t)s.nsurf : 1u;
+    fp.num_lights = s.nlights > 0 ? (uint32_t)s.nlights : 1u;
+    for (j = 0; j < s.nlights; j++) fp.num_shadow_lights += s.lights[j].shadows != 0;
+    fp.ao_samples = (uint32_t)s.ao_samples;
+    fp.num_clip_planes = (uint32_t)s.nclip;
+    fp.max_layers = p.layers ? (uint32_t)s.max_layers : 1u;
+    fp.secondary_rays_per_hit = (uint32_t)p.secondary;
+    return isocast__write_versioned(out, &fp, sizeof fp, offsetof(isocast_frame_plan, stages) + sizeof(uint32_t), "frame plan");
 }
 
 /* ------------------------------------------------------------------ frames --- */
@@ -967,6 +1380,9 @@ isocast_status isocast_renderer_read_channel(isocast_renderer *r, isocast_channe
     case ISOCAST_CHANNEL_DEPTH:  src = r->fb.depth; break;
     case ISOCAST_CHANNEL_NORMAL: src = r->fb.normal; break;
     case ISOCAST_CHANNEL_CELL:   src = r->fb.cell; break;
+    case ISOCAST_CHANNEL_POSITION: src = r->fb.position; break;
+    case ISOCAST_CHANNEL_SURFACE_ID: src = r->fb.surface; break;
+    case ISOCAST_CHANNEL_HIT_MASK: src = r->fb.mask; break;
     }
     memcpy(dst, src, need);
     pthread_mutex_unlock(&r->lock);

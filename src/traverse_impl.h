@@ -12,7 +12,7 @@ static int FN(trace_cell)(const isocast__trace_ctx *ctx, const isocast__ray *ray
     isocast__cell_hit ch;
     int i;
 #if ISOCAST__MULTI
-    double best_s = 2.0, best_g[8];
+    double best_s = 2.0, best_g[8], best_bracket = 1.0;
     int j, best = -1, axes_done = 0;
 #endif
     ctx->count->cells++;
@@ -37,6 +37,7 @@ static int FN(trace_cell)(const isocast__trace_ctx *ctx, const isocast__ray *ray
         }
         if (isocast__intersect_cell(g, a, e, ref, &ctx->solver, &ch) && ch.s < best_s) {
             best_s = ch.s;
+            best_bracket = ch.bracket;
             best = j;
             memcpy(best_g, g, sizeof best_g);
         }
@@ -44,6 +45,7 @@ static int FN(trace_cell)(const isocast__trace_ctx *ctx, const isocast__ray *ray
     }
     if (best < 0) return 0;
     ch.s = best_s;
+    ch.bracket = best_bracket;
     memcpy(g, best_g, sizeof g);
     hit->surface = best;
 #else
@@ -66,6 +68,7 @@ static int FN(trace_cell)(const isocast__trace_ctx *ctx, const isocast__ray *ray
     hit->surface = 0;
 #endif
     hit->t = ta + ch.s * (tb - ta);
+    hit->err = ch.bracket * (tb - ta) + 1e-12 * (fabs(hit->t) + 1.0);
     hit->cap = -1;
     for (i = 0; i < 3; i++) {
         hit->cell[i] = cell[i];

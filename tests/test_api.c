@@ -888,7 +888,10 @@ static void read_channel_errors(void **state)
     assert_int_equal(isocast_channel_pixel_size(ISOCAST_CHANNEL_NORMAL), 12);
     assert_int_equal(isocast_channel_pixel_size(ISOCAST_CHANNEL_CELL), 4);
     assert_int_equal(isocast_channel_pixel_size((isocast_channel)0), 0);
-    assert_int_equal(isocast_channel_pixel_size((isocast_channel)5), 0);
+    assert_int_equal(isocast_channel_pixel_size(ISOCAST_CHANNEL_POSITION), 12);
+    assert_int_equal(isocast_channel_pixel_size(ISOCAST_CHANNEL_SURFACE_ID), 4);
+    assert_int_equal(isocast_channel_pixel_size(ISOCAST_CHANNEL_HIT_MASK), 1);
+    assert_int_equal(isocast_channel_pixel_size((isocast_channel)8), 0);
 
     /* Before any frame. */
     EXPECT_FAIL(ISOCAST_ERR_INVALID_OPERATION, isocast_renderer_read_channel(s.r, ISOCAST_CHANNEL_COLOR, buf, need));
@@ -915,7 +918,7 @@ static void read_channel_errors(void **state)
     EXPECT_FAIL(ISOCAST_ERR_INVALID_ARGUMENT, isocast_renderer_read_channel(s.r, ISOCAST_CHANNEL_COLOR, buf, need - 1));
     EXPECT_FAIL(ISOCAST_ERR_INVALID_ARGUMENT, isocast_renderer_read_channel(s.r, ISOCAST_CHANNEL_COLOR, buf, 0));
     EXPECT_FAIL(ISOCAST_ERR_UNSUPPORTED, isocast_renderer_read_channel(s.r, (isocast_channel)0, buf, need));
-    EXPECT_FAIL(ISOCAST_ERR_UNSUPPORTED, isocast_renderer_read_channel(s.r, (isocast_channel)5, buf, need));
+    EXPECT_FAIL(ISOCAST_ERR_UNSUPPORTED, isocast_renderer_read_channel(s.r, (isocast_channel)8, buf, need));
     EXPECT_FAIL(ISOCAST_ERR_UNSUPPORTED, isocast_renderer_read_channel(s.r, (isocast_channel)99, buf, need));
     EXPECT_FAIL(ISOCAST_ERR_UNSUPPORTED, isocast_renderer_read_channel(s.r, (isocast_channel)-1, buf, need));
     /* Exact and larger sizes are fine; the bytes past the image are untouched. */

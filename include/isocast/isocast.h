@@ -337,7 +337,30 @@ typedef enum isocast_param {
     ISOCAST_PARAM_INTERSECT_METHOD  = 45, /* int, isocast_intersect_method          */
     ISOCAST_PARAM_INTERSECT_STEPS   = 46, /* int, 0..64: refinement steps; 0 = until
                                              the bracket is a few ulps wide        */
-    ISOCAST_PARAM_PRECISION         = 47  /* int, isocast_precision, default FLOAT  */
+    ISOCAST_PARAM_PRECISION         = 47, /* int, isocast_precision, default FLOAT  */
+
+    /* Effects: each is off unless set (see isocast_renderer_get_plan).       */
+    ISOCAST_PARAM_SPECULAR          = 48, /* float, Blinn-Phong strength, 0 = off   */
+    ISOCAST_PARAM_SHININESS         = 49, /* float, exponent, default 32           */
+    ISOCAST_PARAM_AO_SAMPLES        = 50, /* int, 0 = off, else 1..256 rays per hit */
+    ISOCAST_PARAM_AO_RADIUS         = 51, /* float, world length of AO rays (> 0)  */
+    ISOCAST_PARAM_AO_SEED           = 52, /* int, seed of the stratified AO rays   */
+    ISOCAST_PARAM_MAX_LAYERS        = 53, /* int, 1..16: translucent layers composited
+                                             front to back, default 4              */
+    ISOCAST_PARAM_CLIP_BOX          = 54, /* int, 1 = clip to CLIP_BOX_MIN..MAX      */
+    ISOCAST_PARAM_CLIP_BOX_MIN      = 55, /* vec3, world                           */
+    ISOCAST_PARAM_CLIP_BOX_MAX      = 56, /* vec3, world                           */
+    ISOCAST_PARAM_CLIP_CAP          = 57, /* int, 1 (default) = show the cut face of
+                                             the solid where a clip cuts it        */
+    ISOCAST_PARAM_FOG_START         = 58, /* float, world distance where depth cueing
+                                             starts; off unless FOG_END > FOG_START */
+    ISOCAST_PARAM_FOG_END           = 59, /* float, world distance of full fog      */
+    ISOCAST_PARAM_FOG_COLOR         = 60, /* vec3, 0..1                             */
+    ISOCAST_PARAM_BACKGROUND_BOTTOM = 61, /* vec3: with BACKGROUND_GRADIENT 1 the
+                                             background runs from BACKGROUND_COLOR at
+                                             the top to this at the bottom         */
+    ISOCAST_PARAM_BACKGROUND_GRADIENT = 62 /* int, 0 (default) or 1: an opaque
+                                              gradient (alpha 255) behind the surfaces */
 } isocast_param;
 
 typedef enum isocast_render_mode {
@@ -411,6 +434,81 @@ ISOCAST_API isocast_status isocast_renderer_get_vec3(isocast_renderer *r, isocas
  * CAMERA_EYE, TARGET, UP, FOVY and PROJECTION.  Errors: INVALID_ARGUMENT.   */
 ISOCAST_API isocast_status isocast_renderer_set_orbit(isocast_renderer *r, float phi_deg,
                                                       float theta_deg, float zoom);
+
+/* ---- Scene: lights, isosurfaces, clip planes --------------------------------
+ * Arrays are passed with their element size (sizeof as the caller knows it),
+ * so their structs can grow like the descriptors.  Values are staged like
+ * parameters.  The default scene is one isosurface (ISOVALUE, SURFACE_COLOR)
+ * lit by one headlight without shadows.                                      */
+typedef enum isocast_light_type {
+    ISOCAST_LIGHT_HEADLIGHT   = 1,   /* from the eye, along each ray            */
+    ISOCAST_LIGHT_DIRECTIONAL = 2,   /* vector: the direction the light travels */
+    ISOCAST_LIGHT_POINT       = 3    /* vector: the light's world position      */
+} isocast_light_type;
+
+typedef struct isocast_light {
+    isocast_light_type type;
+    isocast_vec3f      vector;
+    isocast_vec3f      color;        /* linear RGB intensity, e.g. (1,1,1)      */
+    uint32_t           cast_shadows; /* 1: hard shadows through the index       */
+} isocast_light;
+
+typedef struct isocast_isosurface {
+    double             value;
+    isocast_vec3f      color;        /* 0..1                                    */
+    float              opacity;      /* (0, 1]: below 1 the surfaces behind show through */
+} isocast_isosurface;
+
+/* 1..8 lights (count 0 restores the headlight).  Errors: INVALID_ARGUMENT. */
+ISOCAST_API isocast_status isocast_renderer_set_lights(isocast_renderer *r, const isocast_light *lights,
+                                                       uint32_t count, size_t element_size);
+/* 1..8 isosurfaces drawn together (count 0: back to ISOVALUE alone).  The
+ * first hit along a ray is the first crossing of any of them.               */
+ISOCAST_API isocast_status isocast_renderer_set_isosurfaces(isocast_renderer *r,
+                                                            const isocast_isosurface *surfaces,
+                                                            uint32_t count, size_t element_size);
+/* 0..6 world planes, 4 floats each (nx, ny, nz, d): points with
+ * n.p + d >= 0 are kept.                                                       */
+ISOCAST_API isocast_status isocast_renderer_set_clip_planes(isocast_renderer *r, const float *planes,
+                                                            uint32_t count);
+
+/* What a frame with the staged settings will run: a frame plan chosen once
+ * per frame from what the scene asks for.                                    */
+typedef enum isocast_stage {
+    ISOCAST_STAGE_TRACE     = 1 << 0,  /* primary rays                           */
+    ISOCAST_STAGE_MULTI_ISO = 1 << 1,  /* the several-isovalue traversal          */
+    ISOCAST_STAGE_LAYERS    = 1 << 2,  /* translucent layers composited           */
+    ISOCAST_STAGE_CLIP      = 1 << 3,  /* clip planes or box                      */
+    ISOCAST_STAGE_CAP       = 1 << 4,  /* capped cut faces                        */
+    ISOCAST_STAGE_NORMALS   = 1 << 5,  /* normals at hits                         */
+    ISOCAST_STAGE_SHADE     = 1 << 6,  /* colour shading                          */
+    ISOCAST_STAGE_LIGHTS    = 1 << 7,  /* lights other than the one headlight     */
+    ISOCAST_STAGE_SPECULAR  = 1 << 8,
+    ISOCAST_STAGE_SHADOWS   = 1 << 9,  /* shadow rays                             */
+    ISOCAST_STAGE_AO        = 1 << 10, /* ambient-occlusion rays                  */
+    ISOCAST_STAGE_FOG       = 1 << 11,
+    ISOCAST_STAGE_GRADIENT  = 1 << 12  /* background gradient                     */
+} isocast_stage;
+
+typedef struct isocast_frame_plan {
+    size_t   size;                 /* set by the caller                        */
+    uint32_t stages;               /* bitmask of isocast_stage                 */
+    uint32_t num_isosurfaces;
+    uint32_t num_lights;
+    uint32_t num_shadow_lights;
+    uint32_t ao_samples;
+    uint32_t num_clip_planes;
+    uint32_t max_layers;
+    uint32_t secondary_rays_per_hit; /* shadow + AO rays per shaded hit (at most) */
+} isocast_frame_plan;
+
+#ifdef __cplusplus
+#  define ISOCAST_FRAME_PLAN_INIT ([] { isocast_frame_plan init_ = {}; init_.size = sizeof init_; return init_; }())
+#else
+#  define ISOCAST_FRAME_PLAN_INIT { .size = sizeof(isocast_frame_plan) }
+#endif
+
+ISOCAST_API isocast_status isocast_renderer_get_plan(isocast_renderer *r, isocast_frame_plan *out);
 
 /* ---- Frames ----------------------------------------------------------------- */
 typedef enum isocast_frame_event {
@@ -505,8 +603,11 @@ typedef enum isocast_channel {
     ISOCAST_CHANNEL_COLOR  = 1,  /* RGBA8, 4 bytes per pixel                    */
     ISOCAST_CHANNEL_DEPTH  = 2,  /* float: ray distance in world units, +inf: none */
     ISOCAST_CHANNEL_NORMAL = 3,  /* 3 floats: unit world normal facing the eye, 0: none */
-    ISOCAST_CHANNEL_CELL   = 4   /* uint32: linear index x+cx*(y+cy*z) of the hit
+    ISOCAST_CHANNEL_CELL   = 4,  /* uint32: linear index x+cx*(y+cy*z) of the hit
                                     cell (cx = dims[0]-1, ...), UINT32_MAX: none */
+    ISOCAST_CHANNEL_POSITION = 5, /* 3 floats: world position of the hit, 0: none */
+    ISOCAST_CHANNEL_SURFACE_ID = 6, /* int32: index of the isosurface hit first, -1: none */
+    ISOCAST_CHANNEL_HIT_MASK = 7  /* uint8: 1 where a surface was hit, else 0      */
 } isocast_channel;
 
 #define ISOCAST_CHANNEL_BIT(c) (1 << (c))
