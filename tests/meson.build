@@ -68,3 +68,35 @@ foreach hl : header_langs
                    c_args: header_warn, cpp_args: header_warn)
   test(name, exe, suite: 'abi')
 endforeach
+
+# ---- Python bindings (suite 'bindings'): pytest against the library just built
+isocast_py = find_program('python3', required: false)
+if isocast_py.found() and run_command(isocast_py, '-c', 'import pytest',
+                                      check: false).returncode() == 0
+  test('python-bindings', isocast_py,
+       args: ['-m', 'pytest', '-q', '-p', 'no:cacheprovider',
+              meson.project_source_root() / 'bindings/python/tests'],
+       env: {'ISOCAST_LIBRARY': libisocast.full_path(),
+             'PYTHONPATH': meson.project_source_root() / 'bindings/python/src',
+             'PYTHONDONTWRITEBYTECODE': '1'},
+       # isocast-minimal: a test compares its PNG with examples/minimal.py's
+       depends: is_variable('isocast_minimal') ? [libisocast, isocast_minimal] : [libisocast],
+       suite: 'bindings', timeout: 120)
+endif
+
+# ---- Rust bindings (suite 'bindings'): cargo test against the library just built
+# bindings/rust has no crate dependencies (Cargo.lock is committed), so this
+# runs offline.  ISOCAST_LIB_DIR makes isocast-sys link this build's library
+# with an rpath to it; the cargo target dir stays inside the build directory.
+isocast_cargo = find_program('cargo', required: false)
+if isocast_cargo.found()
+  test('rust-bindings', isocast_cargo,
+       args: ['test', '--offline', '--locked',
+              '--manifest-path', meson.project_source_root() / 'bindings/rust/Cargo.toml'],
+       env: {'ISOCAST_LIB_DIR': import('fs').parent(libisocast.full_path()),
+             'CARGO_TARGET_DIR': meson.project_build_root() / 'rust-target',
+             'CARGO_TERM_COLOR': 'never'},
+       # isocast-minimal: a test compares its PNG with the same calls made from Rust
+       depends: is_variable('isocast_minimal') ? [libisocast, isocast_minimal] : [libisocast],
+       suite: 'bindings', timeout: 600)
+endif

@@ -1,0 +1,1002 @@
+"""isocast: Python bindings (ctypes, no compiled extension) for libisocast.
+
+    import isocast
+    with isocast.Volume.generate(isocast.Generator.MARSCHNER_LOBB, 64) as vol, \\
+         isocast.Index(vol) as index, isocast.Renderer(index) as r:
+        r.set(isocast.Param.IMAGE_WIDTH, 256)
+        r.set_orbit(60, 30, 1)
+        r.render()
+        rgba = r.read(isocast.Channel.COLOR)      # numpy (h, w, 4) uint8, or bytes
+
+Ownership: each Python object owns exactly one reference to its C object;
+``close()`` (or leaving a ``with`` block, or garbage collection) drops it.  The
+library keeps parents alive (index -> volume, renderer -> index), so objects
+may be closed in any order.  Objects still open at interpreter exit are closed
+by an ``atexit`` handler (renderers first, after cancelling their frame).  A
+closed object raises ``ValueError`` when used.
+
+Failures raise :class:`IsocastError` with the library's status name, its
+message and the integer code (see :class:`Status`).
+
+numpy is optional: without it the framebuffer comes back as ``bytes`` and
+volumes can be made with :meth:`Volume.from_buffer` (copied) or the loaders.
+"""
+import atexit
+import ctypes
+import itertools
+import operator
+import os
+import time
+import weakref
+from collections import namedtuple
+from ctypes import byref
+from enum import IntEnum
+
+from . import _ffi
+from ._ffi import IsocastError, lib
+
+try:
+    import numpy as _np
+except ImportError:                                  # numpy is optional
+    _np = None
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "IsocastError", "Status", "ScalarType", "Endian", "Generator", "Param", "RenderMode",
+    "Schedule", "Curve", "Projection", "NormalMethod", "Accuracy", "IntersectMethod",
+    "Precision", "FrameEvent", "Channel", "Volume", "Index", "Renderer", "FrameEventInfo",
+    "VolumeInfo", "IndexInfo", "version", "version_number", "status_name", "scalar_size",
+    "channel_pixel_size", "channel_mask",
+]
+
+
+# ---- enums: mirrors of the header's, prefix stripped (ISOCAST_PARAM_ISOVALUE -> Param.ISOVALUE)
+class Status(IntEnum):
+    """isocast_status (ISOCAST_OK, ISOCAST_ERR_*); any other negative value is a failure too."""
+    OK = 0
+    INVALID_ARGUMENT = -1
+    OUT_OF_MEMORY = -2
+    INVALID_OPERATION = -3
+    UNSUPPORTED = -4
+    IO = -5
+    CANCELLED = -6
+    TIMEOUT = -7
+    ABI_MISMATCH = -8
+    FORMAT = -9
+    INTERNAL = -99
+
+
+class ScalarType(IntEnum):
+    U8 = 1
+    U16 = 2
+    I16 = 3
+    F32 = 4
+    F64 = 5
+
+
+class Endian(IntEnum):
+    NATIVE = 0
+    LITTLE = 1
+    BIG = 2
+
+
+class Generator(IntEnum):
+    MARSCHNER_LOBB = 1
+    SPHERE = 2
+    TORUS = 3
+    NESTED_SPHERES = 4
+    TURBULENCE = 5
+
+
+class Param(IntEnum):
+    ISOVALUE = 1
+    IMAGE_WIDTH = 2
+    IMAGE_HEIGHT = 3
+    NUM_THREADS = 4
+    RENDER_MODE = 5
+    CHANNELS = 6
+    TILE_SIZE = 7
+    HYBRID_K = 8
+    HYBRID_PACKET = 9
+    HYBRID_ADAPTIVE = 10
+    TILE_CURVE = 11
+    SCHEDULE = 12
+    CAMERA_EYE = 16
+    CAMERA_TARGET = 17
+    CAMERA_UP = 18
+    CAMERA_FOVY = 19
+    CAMERA_PROJECTION = 20
+    CAMERA_ORTHO_HEIGHT = 21
+    NORMAL_METHOD = 40
+    SURFACE_COLOR = 41
+    BACKGROUND_COLOR = 42
+    AMBIENT = 43
+    ACCURACY = 44
+    INTERSECT_METHOD = 45
+    INTERSECT_STEPS = 46
+    PRECISION = 47
+
+
+class RenderMode(IntEnum):
+    STANDARD = 1
+    HYBRID = 2
+
+
+class Schedule(IntEnum):
+    GROUPS = 0
+    STATIC = 1
+    DYNAMIC = 2
+
+
+class Curve(IntEnum):
+    MORTON = 0
+    HILBERT = 1
+
+
+class Projection(IntEnum):
+    PERSPECTIVE = 1
+    ORTHOGRAPHIC = 2
+
+
+class NormalMethod(IntEnum):
+    CENTRAL = 1
+    FORWARD = 2
+    ANALYTIC = 3
+    INTERP_CD = 4
+
+
+class Accuracy(IntEnum):
+    FAST = 1
+    BALANCED = 2
+    EXACT = 3
+
+
+class IntersectMethod(IntEnum):
+    LINEAR = 1
+    NEUBAUER = 2
+    MARMITT = 3
+
+
+class Precision(IntEnum):
+    FLOAT = 1
+    DOUBLE = 2
+
+
+class FrameEvent(IntEnum):
+    PROGRESS = 1
+    DONE = 2
+
+
+class Channel(IntEnum):
+    COLOR = 1
+    DEPTH = 2
+    NORMAL = 3
+    CELL = 4
+
+
+def _enum(cls, value):
+    """cls(value), or the plain int for a value this module does not know yet."""
+    try:
+        return cls(value)
+    except ValueError:
+        return int(value)
+
+
+# The C setter/getter each parameter takes (the header's comments), and the
+# enum an int parameter's value belongs to.
+_PARAM_TYPES = {
+    Param.ISOVALUE: "double",               # "float or double": double keeps the precision
+    Param.IMAGE_WIDTH: "int", Param.IMAGE_HEIGHT: "int", Param.NUM_THREADS: "int",
+    Param.RENDER_MODE: "int", Param.CHANNELS: "int", Param.TILE_SIZE: "int",
+    Param.HYBRID_K: "int", Param.HYBRID_PACKET: "int", Param.HYBRID_ADAPTIVE: "int",
+    Param.TILE_CURVE: "int", Param.SCHEDULE: "int",
+    Param.CAMERA_EYE: "vec3", Param.CAMERA_TARGET: "vec3", Param.CAMERA_UP: "vec3",
+    Param.CAMERA_FOVY: "float", Param.CAMERA_PROJECTION: "int",
+    Param.CAMERA_ORTHO_HEIGHT: "float",
+    Param.NORMAL_METHOD: "int", Param.SURFACE_COLOR: "vec3", Param.BACKGROUND_COLOR: "vec3",
+    Param.AMBIENT: "float", Param.ACCURACY: "int", Param.INTERSECT_METHOD: "int",
+    Param.INTERSECT_STEPS: "int", Param.PRECISION: "int",
+}
+_PARAM_ENUMS = {
+    Param.RENDER_MODE: RenderMode, Param.TILE_CURVE: Curve, Param.SCHEDULE: Schedule,
+    Param.CAMERA_PROJECTION: Projection, Param.NORMAL_METHOD: NormalMethod,
+    Param.ACCURACY: Accuracy, Param.INTERSECT_METHOD: IntersectMethod,
+    Param.PRECISION: Precision,
+}
+_PARAM_KINDS = ("int", "float", "double", "vec3")
+
+# numpy layout of each channel: (dtype, components per pixel)
+_CHANNEL_LAYOUT = {
+    Channel.COLOR: ("uint8", 4), Channel.DEPTH: ("float32", 1),
+    Channel.NORMAL: ("float32", 3), Channel.CELL: ("uint32", 1),
+}
+
+
+# ---- module functions ----------------------------------------------------------
+def version():
+    """The runtime library's version string, e.g. ``"0.1.0"``."""
+    return _ffi._decode(lib.isocast_version_string())
+
+
+def version_number():
+    """MAJOR*10000 + MINOR*100 + PATCH of the runtime library."""
+    return int(lib.isocast_version_number())
+
+
+def status_name(code):
+    """The library's name of a status code (``"ISOCAST_ERR_UNKNOWN"`` if unknown)."""
+    return _ffi._decode(lib.isocast_status_name(_i32(code, "status")))
+
+
+def scalar_size(scalar_type):
+    """Bytes per sample of a ScalarType; 0 for an unknown one."""
+    return int(lib.isocast_scalar_size(_i32(scalar_type, "scalar type")))
+
+
+def channel_pixel_size(channel):
+    """Bytes per pixel of a Channel; 0 for an unknown one."""
+    return int(lib.isocast_channel_pixel_size(_i32(channel, "channel")))
+
+
+def channel_mask(*channels):
+    """The ``Param.CHANNELS`` bitmask (``ISOCAST_CHANNEL_BIT``) of the given channels."""
+    mask = 0
+    for c in channels:
+        mask |= 1 << operator.index(c)
+    return mask
+
+
+def _i32(value, what):
+    v = operator.index(value)
+    if not -2 ** 31 <= v < 2 ** 31:
+        raise OverflowError("%s %d does not fit a C int" % (what, v))
+    return v
+
+
+def _u32(value, what):
+    v = operator.index(value)
+    if not 0 <= v < 2 ** 32:
+        raise OverflowError("%s %d does not fit a uint32" % (what, v))
+    return v
+
+
+def _u64(value, what):
+    v = operator.index(value)
+    if not 0 <= v < 2 ** 64:
+        raise OverflowError("%s %d does not fit a uint64" % (what, v))
+    return v
+
+
+def _vec3(value, what="vector"):
+    x, y, z = (float(c) for c in value)
+    return _ffi.Vec3f(x, y, z)
+
+
+def _dims3(dims):
+    if dims is None:
+        return (0, 0, 0)
+    try:
+        n = operator.index(dims)
+        return (_u32(n, "dims"),) * 3
+    except TypeError:
+        d = tuple(_u32(n, "dims") for n in dims)
+        if len(d) != 3:
+            raise ValueError("dims needs 3 values (x, y, z), got %d" % len(d))
+        return d
+
+
+def _to_python(struct, skip=("size", "reserved", "reserved32")):
+    """A ctypes struct as a dict: arrays and Vec3f as tuples, size and reserved left out."""
+    out = {}
+    for name, _type in struct._fields_:
+        if name in skip:
+            continue
+        v = getattr(struct, name)
+        if isinstance(v, _ffi.Vec3f):
+            v = (v.x, v.y, v.z)
+        elif isinstance(v, ctypes.Array):
+            v = tuple(v)
+        out[name] = v
+    return out
+
+
+def _stats_dict(s):
+    d = _to_python(s)
+    d["render_mode"] = _enum(RenderMode, d["render_mode"])
+    return d
+
+
+VolumeInfo = namedtuple("VolumeInfo", [n for n, _ in _ffi.VolumeInfo._fields_ if n != "size"])
+VolumeInfo.__doc__ = "isocast_volume_info: dims (x, y, z), type, spacing, origin, value range, ..."
+IndexInfo = namedtuple("IndexInfo", [n for n, _ in _ffi.IndexInfo._fields_
+                                     if n not in ("size", "reserved32")])
+IndexInfo.__doc__ = ("isocast_index_info: block size, blocks per axis, node counts, memory, "
+                     "build time")
+
+
+# ---- handles -------------------------------------------------------------------
+_live = weakref.WeakSet()           # every open handle, for the exit handler
+_keys = itertools.count(1)          # user_data keys for the C callbacks
+_borrowed = {}                      # key -> array a volume reads in place
+_frames = {}                        # key -> _Frame, from render() to its DONE event
+
+
+class _Handle(object):
+    """One owned reference to a C object."""
+    _exit_order = 2
+    _ptr_type = None
+
+    def __init__(self, ptr):
+        if not isinstance(ptr, self._ptr_type) or not ptr:
+            raise TypeError("%s objects come from its constructors or classmethods"
+                            % type(self).__name__)
+        self._p = ptr
+        self._core = self._core_for(ptr)     # all the finalizer gets: never self
+        self._finalizer = weakref.finalize(self, type(self)._free, self._core)
+        _live.add(self)
+
+    @staticmethod
+    def _core_for(ptr):
+        return ptr
+
+    def _ptr(self):
+        p = self._p
+        if p is None:
+            raise ValueError("this %s is closed" % type(self).__name__)
+        return p
+
+    @property
+    def closed(self):
+        return self._p is None
+
+    def close(self):
+        """Drops this object's reference; a second call does nothing."""
+        self._p = None
+        self._finalizer()
+
+    def retain(self):
+        """Another Python object owning a new reference to the same C object
+        (``*_retain``); each one is closed on its own."""
+        obj = type(self).__new__(type(self))
+        _Handle.__init__(obj, self._retain_fn(self._ptr()))
+        return obj
+
+    def __enter__(self):
+        self._ptr()
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __repr__(self):
+        return "<isocast.%s%s>" % (type(self).__name__, " closed" if self.closed else "")
+
+
+def _numpy():
+    if _np is None:
+        raise ImportError("this needs numpy (pip install numpy)")
+    return _np
+
+
+# dtype -> ScalarType for samples the library reads as they are
+_NATIVE_TYPES = {("u", 1): ScalarType.U8, ("u", 2): ScalarType.U16, ("i", 2): ScalarType.I16,
+                 ("f", 4): ScalarType.F32, ("f", 8): ScalarType.F64}
+_TYPE_DTYPES = {ScalarType.U8: "u1", ScalarType.U16: "u2", ScalarType.I16: "i2",
+                ScalarType.F32: "f4", ScalarType.F64: "f8"}
+
+
+def _converted_type(dtype):
+    """The ScalarType an unsupported dtype is converted to (losslessly where possible)."""
+    k, n = dtype.kind, dtype.itemsize
+    if k == "b":
+        return ScalarType.U8
+    if k == "i" and n == 1:
+        return ScalarType.I16
+    if k in "iu":
+        return ScalarType.F64        # exact up to 2^53
+    if k == "f":
+        return ScalarType.F32 if n < 4 else ScalarType.F64
+    raise TypeError("cannot make a volume of dtype %s" % dtype)
+
+
+def _release_trampoline(user_data, data):
+    # isocast_release_fn: may run on a library thread (ctypes takes the GIL).
+    try:
+        _borrowed.pop(user_data, None)
+    except Exception:                # interpreter teardown: nothing left to release
+        pass
+
+
+_RELEASE = _ffi.RELEASE_FN(_release_trampoline)    # lives as long as the module
+
+
+class Volume(_Handle):
+    """A 3D scalar volume (isocast_volume): immutable, usable from any thread.
+
+    Make one with :meth:`from_array`, :meth:`from_buffer`, :meth:`generate`,
+    :meth:`load_raw` or :meth:`load_nrrd`.
+    """
+    _ptr_type = _ffi.VolumeP
+    _retain_fn = staticmethod(lib.isocast_volume_retain)
+    _exit_order = 2
+
+    @staticmethod
+    def _free(ptr):
+        lib.isocast_volume_release(ptr)
+
+    @classmethod
+    def from_array(cls, array, spacing=None, origin=None, copy=None):
+        """A volume of a 3D numpy array of shape (nz, ny, nx): x varies fastest.
+
+        Zero-copy when the layout allows: a C-contiguous, aligned, native-endian
+        array of uint8, uint16, int16, float32 or float64 is lent to the library
+        (``info().borrowed == 1``), which reads it in place; the volume keeps the
+        array alive until the library releases it.  Do not modify the array while
+        the volume (or an index or renderer made from it) exists.
+
+        Otherwise the samples are copied into the library's own layout
+        (``borrowed == 0``): non-contiguous or non-native arrays as they are,
+        other dtypes converted first (bool -> uint8, int8 -> int16, 32/64-bit
+        integers -> float64, float16 -> float32, longdouble -> float64).
+        ``copy=True`` always copies; ``copy=False`` raises ``ValueError``
+        instead of copying.  ``spacing`` and ``origin`` are (x, y, z).
+        """
+        np = _numpy()
+        a = np.asarray(array)
+        if a.ndim != 3:
+            raise ValueError("a volume needs a 3D array (nz, ny, nx), got shape %s" % (a.shape,))
+        st = _NATIVE_TYPES.get((a.dtype.kind, a.dtype.itemsize))
+        borrow = (copy is not True and st is not None and a.flags.c_contiguous
+                  and a.flags.aligned and a.dtype.isnative)
+        if not borrow:
+            if copy is False:
+                raise ValueError("cannot read this array in place: it needs to be C-contiguous, "
+                                 "aligned, native-endian uint8/uint16/int16/float32/float64 "
+                                 "(dtype %s)" % a.dtype)
+            if st is None:
+                st = _converted_type(a.dtype)
+            a = np.ascontiguousarray(a, dtype=np.dtype(_TYPE_DTYPES[st]))
+        desc = _ffi.VolumeDesc()
+        desc.dims[:] = [_u32(n, "dims") for n in a.shape[::-1]]
+        desc.type = st
+        desc.data = a.ctypes.data
+        desc.data_size = a.nbytes
+        if spacing is not None:
+            desc.spacing = _vec3(spacing)
+        if origin is not None:
+            desc.origin = _vec3(origin)
+        key = None
+        if borrow:
+            key = next(_keys)
+            _borrowed[key] = a        # dropped by _release_trampoline
+            desc.release_fn = _RELEASE
+            desc.release_user_data = key
+        out = _ffi.VolumeP()
+        try:
+            lib.isocast_volume_create(byref(out), byref(desc))
+        except BaseException:
+            if key is not None:       # on failure release_fn is never called
+                _borrowed.pop(key, None)
+            raise
+        return cls(out)
+
+    @classmethod
+    def from_buffer(cls, data, dims, scalar_type, spacing=None, origin=None):
+        """A volume of raw samples (any bytes-like object, x fastest), copied by
+        the library.  Needs no numpy."""
+        mv = memoryview(data).cast("B")
+        if mv.readonly:
+            buf = (ctypes.c_char * mv.nbytes).from_buffer_copy(mv)
+        else:
+            buf = (ctypes.c_char * mv.nbytes).from_buffer(mv)
+        desc = _ffi.VolumeDesc()
+        desc.dims[:] = _dims3(dims)
+        desc.type = _i32(scalar_type, "scalar type")
+        desc.data = ctypes.addressof(buf) if mv.nbytes else None
+        desc.data_size = mv.nbytes
+        if spacing is not None:
+            desc.spacing = _vec3(spacing)
+        if origin is not None:
+            desc.origin = _vec3(origin)
+        out = _ffi.VolumeP()
+        try:
+            lib.isocast_volume_create(byref(out), byref(desc))
+        finally:
+            del buf
+            mv.release()
+        return cls(out)
+
+    @classmethod
+    def generate(cls, generator, dims=None, scalar_type=None, seed=0, params=None,
+                 num_threads=0):
+        """A built-in procedural volume (see :class:`Generator`); ``dims`` is an
+        int (a cube) or (x, y, z), default 64; ``scalar_type`` None is the
+        generator's natural type; ``params`` up to 4 floats, 0 = default."""
+        desc = _ffi.GeneratorDesc()
+        desc.generator = _i32(generator, "generator")
+        desc.dims[:] = _dims3(dims)
+        desc.type = _i32(scalar_type or 0, "scalar type")
+        desc.seed = _u64(seed, "seed")
+        if params is not None:
+            p = [float(x) for x in params]
+            if len(p) > 4:
+                raise ValueError("at most 4 generator params")
+            desc.params[:len(p)] = p
+        desc.num_threads = _u32(num_threads, "num_threads")
+        out = _ffi.VolumeP()
+        lib.isocast_volume_generate(byref(out), byref(desc))
+        return cls(out)
+
+    @classmethod
+    def load_raw(cls, path, dims, scalar_type, endian=Endian.NATIVE, header_offset=0,
+                 spacing=None, origin=None):
+        """A headerless file of samples, x fastest."""
+        desc = _ffi.RawDesc()
+        desc.path = os.fsencode(path)
+        desc.dims[:] = _dims3(dims)
+        desc.type = _i32(scalar_type, "scalar type")
+        desc.endian = _i32(endian, "endian")
+        desc.header_offset = _u64(header_offset, "header_offset")
+        if spacing is not None:
+            desc.spacing = _vec3(spacing)
+        if origin is not None:
+            desc.origin = _vec3(origin)
+        out = _ffi.VolumeP()
+        lib.isocast_volume_load_raw(byref(out), byref(desc))
+        return cls(out)
+
+    @classmethod
+    def load_nrrd(cls, path):
+        """A .nrrd file or a .nhdr header with its data file."""
+        out = _ffi.VolumeP()
+        lib.isocast_volume_load_nrrd(byref(out), os.fsencode(path))
+        return cls(out)
+
+    def info(self):
+        """:class:`VolumeInfo` (dims are (x, y, z))."""
+        s = _ffi.VolumeInfo()
+        lib.isocast_volume_get_info(self._ptr(), byref(s))
+        d = _to_python(s)
+        d["type"] = _enum(ScalarType, d["type"])
+        return VolumeInfo(**d)
+
+    def value(self, x, y, z):
+        """Sample (x, y, z) as a float."""
+        out = ctypes.c_double()
+        lib.isocast_volume_get_value(self._ptr(), _u32(x, "x"), _u32(y, "y"), _u32(z, "z"),
+                                     byref(out))
+        return out.value
+
+
+class Index(_Handle):
+    """The acceleration structure of a volume (isocast_index); serves every
+    isovalue.  ``block_size`` 4 or 8 (None: 4), ``num_threads`` None: all CPUs."""
+    _ptr_type = _ffi.IndexP
+    _retain_fn = staticmethod(lib.isocast_index_retain)
+    _exit_order = 1
+
+    def __init__(self, volume, block_size=None, num_threads=None):
+        if not isinstance(volume, Volume):
+            raise TypeError("Index needs a Volume, got %r" % (volume,))
+        desc = None
+        if block_size is not None or num_threads is not None:
+            desc = _ffi.IndexDesc(block_size=_u32(block_size or 0, "block_size"),
+                                  num_threads=_u32(num_threads or 0, "num_threads"))
+        out = _ffi.IndexP()
+        lib.isocast_index_build(byref(out), volume._ptr(), byref(desc) if desc else None)
+        _Handle.__init__(self, out)
+
+    @classmethod
+    def build(cls, volume, block_size=None, num_threads=None):
+        """Same as ``Index(volume, ...)``."""
+        return cls(volume, block_size, num_threads)
+
+    @staticmethod
+    def _free(ptr):
+        lib.isocast_index_release(ptr)
+
+    def info(self):
+        """:class:`IndexInfo`."""
+        s = _ffi.IndexInfo()
+        lib.isocast_index_get_info(self._ptr(), byref(s))
+        return IndexInfo(**_to_python(s))
+
+
+class FrameEventInfo(object):
+    """What a frame callback receives (isocast_frame_info).
+
+    ``color()`` and ``depth()`` copy the finished framebuffer out of a
+    successful DONE event (numpy arrays, or bytes without numpy; None when
+    absent); like the C pointers they are valid only during the callback.
+    ``stats`` is the frame's statistics dict on a successful DONE, else None.
+    """
+    __slots__ = ("frame_id", "event", "status", "progress", "tiles_done", "tiles_total",
+                 "width", "height", "stats", "_info")
+
+    def __init__(self, info):
+        self._info = info
+        self.frame_id = info.frame_id
+        self.event = _enum(FrameEvent, info.event)
+        self.status = _enum(Status, info.status)
+        self.progress = info.progress
+        self.tiles_done = info.tiles_done
+        self.tiles_total = info.tiles_total
+        self.width = info.width
+        self.height = info.height
+        self.stats = None
+        if info.has_field("stats") and info.stats:
+            self.stats = _stats_dict(info.stats.contents)
+
+    def _pixels(self, field, ctype_size, dtype, comps):
+        info = self._info
+        if info is None:
+            raise RuntimeError("frame data is only valid during the callback")
+        if not info.has_field(field):
+            return None
+        ptr = getattr(info, field)
+        if not ptr:
+            return None
+        h, w = info.height, info.width
+        raw = ctypes.string_at(ptr, w * h * comps * ctype_size)
+        if _np is None:
+            return raw
+        shape = (h, w, comps) if comps > 1 else (h, w)
+        return _np.frombuffer(raw, dtype=dtype).reshape(shape)
+
+    def color(self):
+        """RGBA8 (h, w, 4) of a successful DONE event, row 0 at the top."""
+        return self._pixels("rgba8", 1, "uint8", 4)
+
+    def depth(self):
+        """Ray distance (h, w) float32 of a successful DONE event, +inf: no hit."""
+        return self._pixels("depth", 4, "float32", 1)
+
+    def __repr__(self):
+        return ("FrameEventInfo(frame_id=%d, event=%r, status=%r, progress=%.3f, tiles=%d/%d)"
+                % (self.frame_id, self.event, self.status, self.progress, self.tiles_done,
+                   self.tiles_total))
+
+
+class _Frame(object):
+    """Python state of one frame: its callback and the exception it raised."""
+    __slots__ = ("callback", "error", "done")
+
+    def __init__(self, callback):
+        self.callback = callback
+        self.error = None
+        self.done = False
+
+
+def _frame_trampoline(info_p, key):
+    # isocast_frame_fn, on the renderer's library thread (ctypes takes the GIL).
+    # Exceptions never cross into C: the first one is kept, cancels the frame
+    # and is re-raised by wait(); the callback is not called again after it.
+    frame = None
+    try:
+        frame = _frames.get(key)
+        if frame is None:
+            return 0
+        info = info_p.contents
+        if info.event == FrameEvent.DONE:
+            _frames.pop(key, None)                   # the last call for this frame
+            frame.done = True
+        if frame.error is not None:
+            return 1
+        ev = FrameEventInfo(info)
+        try:
+            result = frame.callback(ev)
+        finally:
+            ev._info = None
+        return 1 if result else 0
+    except BaseException as e:
+        if frame is not None and frame.error is None:
+            frame.error = e
+        return 1
+
+
+_FRAME_FN = _ffi.FRAME_FN(_frame_trampoline)       # lives as long as the module
+
+
+class _RendererCore(object):
+    """What the finalizer needs (not the Renderer itself)."""
+    __slots__ = ("ptr", "frame_id")
+
+    def __init__(self, ptr):
+        self.ptr = ptr
+        self.frame_id = 0
+
+
+def _wait_polling(ptr, frame_id, timeout):
+    """isocast_renderer_wait in slices of at most 100 ms, so that signal
+    handlers (Ctrl-C) run while a frame renders."""
+    deadline = None if timeout is None else time.monotonic() + max(0.0, float(timeout))
+    while True:
+        if deadline is None:
+            ms = 100
+        else:
+            ms = int(min(100.0, max(0.0, (deadline - time.monotonic()) * 1000.0)))
+        try:
+            lib.isocast_renderer_wait(ptr, frame_id, ms)
+            return
+        except IsocastError as e:
+            if e.code != Status.TIMEOUT or (deadline is not None and time.monotonic() >= deadline):
+                raise
+
+
+class Renderer(_Handle):
+    """Renders an index (isocast_renderer).  Parameters are typed and staged
+    (:meth:`set`, :meth:`get`); a frame snapshots them.  One frame at a time.
+
+    Methods may be called from any thread.  Closing a renderer cancels the
+    frame in flight, if any, and waits for it.
+    """
+    _ptr_type = _ffi.RendererP
+    _retain_fn = staticmethod(lib.isocast_renderer_retain)
+    _exit_order = 0
+
+    def __init__(self, index):
+        if not isinstance(index, Index):
+            raise TypeError("Renderer needs an Index, got %r" % (index,))
+        out = _ffi.RendererP()
+        lib.isocast_renderer_create(byref(out), index._ptr())
+        _Handle.__init__(self, out)
+
+    def _init_state(self):
+        if not hasattr(self, "_pending"):
+            self._pending = {}          # frame_id -> _Frame, until waited for
+
+    @staticmethod
+    def _core_for(ptr):
+        return _RendererCore(ptr)
+
+    @staticmethod
+    def _free(core):
+        ptr, core.ptr = core.ptr, None
+        if not ptr:
+            return
+        if core.frame_id:
+            try:
+                lib.isocast_renderer_cancel(ptr, core.frame_id)
+                lib.isocast_renderer_wait(ptr, core.frame_id, -1)
+            except IsocastError:        # CANCELLED; or closed from its own callback
+                pass
+        lib.isocast_renderer_release(ptr)
+
+    @property
+    def frame_id(self):
+        """Id of the last frame started through this object (0: none)."""
+        return self._core.frame_id
+
+    # -- parameters
+    def set(self, param, value, type=None):
+        """Sets a parameter with the C setter of its type ("int", "float",
+        "double" or "vec3"; ``type`` overrides the table, which a parameter
+        unknown to this module needs unless the value's type says it)."""
+        ptr = self._ptr()
+        kind = type or _PARAM_TYPES.get(param)
+        if kind is None:
+            if isinstance(value, int):
+                kind = "int"
+            elif isinstance(value, float):
+                kind = "double"
+            else:
+                kind = "vec3"
+        p = _i32(param, "param")
+        if kind == "int":
+            lib.isocast_renderer_set_int(ptr, p, _i32(value, "value"))
+        elif kind == "float":
+            lib.isocast_renderer_set_float(ptr, p, float(value))
+        elif kind == "double":
+            lib.isocast_renderer_set_double(ptr, p, float(value))
+        elif kind == "vec3":
+            lib.isocast_renderer_set_vec3(ptr, p, _vec3(value))
+        else:
+            raise ValueError("type must be one of %s" % (_PARAM_KINDS,))
+
+    def get(self, param, type=None):
+        """A parameter's staged value: int (an enum member where one applies),
+        float, or a tuple of 3 floats."""
+        ptr = self._ptr()
+        kind = type or _PARAM_TYPES.get(param)
+        if kind is None:
+            raise ValueError("parameter %r is unknown to this module: pass type=" % (param,))
+        p = _i32(param, "param")
+        if kind == "int":
+            out = ctypes.c_int32()
+            lib.isocast_renderer_get_int(ptr, p, byref(out))
+            cls = _PARAM_ENUMS.get(param)
+            return _enum(cls, out.value) if cls else out.value
+        if kind == "float":
+            out = ctypes.c_float()
+            lib.isocast_renderer_get_float(ptr, p, byref(out))
+            return out.value
+        if kind == "double":
+            out = ctypes.c_double()
+            lib.isocast_renderer_get_double(ptr, p, byref(out))
+            return out.value
+        if kind == "vec3":
+            out = _ffi.Vec3f()
+            lib.isocast_renderer_get_vec3(ptr, p, byref(out))
+            return (out.x, out.y, out.z)
+        raise ValueError("type must be one of %s" % (_PARAM_KINDS,))
+
+    def set_orbit(self, phi_deg, theta_deg, zoom=1.0):
+        """The paper's views: eye on a sphere at zenith phi, azimuth theta
+        (degrees, z up); zoom 1 frames the volume, 4 is the Close view."""
+        lib.isocast_renderer_set_orbit(self._ptr(), float(phi_deg), float(theta_deg), float(zoom))
+
+    # -- frames
+    def render_async(self, callback=None):
+        """Starts a frame and returns its id at once; finish it with :meth:`wait`.
+
+        ``callback(info)`` (a :class:`FrameEventInfo`) runs on a library thread
+        for each PROGRESS event and the final DONE event; returning True
+        cancels the frame.  An exception raised in it cancels the frame and is
+        re-raised by :meth:`wait`.  It must not call :meth:`wait`.
+        """
+        ptr = self._ptr()
+        self._init_state()
+        fid = ctypes.c_uint64()
+        if callback is None:
+            lib.isocast_renderer_render(ptr, _ffi.NULL_FRAME_FN, None, byref(fid))
+        else:
+            if not callable(callback):
+                raise TypeError("callback must be callable")
+            frame = _Frame(callback)
+            key = next(_keys)
+            _frames[key] = frame                     # DONE (maybe before render returns) drops it
+            try:
+                lib.isocast_renderer_render(ptr, _FRAME_FN, key, byref(fid))
+            except BaseException:
+                _frames.pop(key, None)               # on an error return fn is never called
+                raise
+            # forget finished frames nobody waited for, unless their callback raised
+            for old in [k for k, f in self._pending.items() if f.done and f.error is None]:
+                del self._pending[old]
+            self._pending[fid.value] = frame
+        self._core.frame_id = fid.value
+        return fid.value
+
+    def wait(self, frame_id=None, timeout=None):
+        """Blocks until the frame (default: the last one started) is done.
+
+        Raises the exception its callback raised, if any; else IsocastError
+        for a failed or cancelled frame (CANCELLED), or TIMEOUT after
+        ``timeout`` seconds (the frame then goes on; wait again).
+        """
+        ptr = self._ptr()
+        self._init_state()
+        fid = self.frame_id if frame_id is None else _u64(frame_id, "frame_id")
+        try:
+            _wait_polling(ptr, fid, timeout)
+            failure = None
+        except IsocastError as e:
+            if e.code == Status.TIMEOUT:
+                raise
+            failure = e
+        frame = self._pending.get(fid)
+        if frame is not None and frame.done:         # else the wait itself failed
+            del self._pending[fid]
+            if frame.error is not None:
+                error, frame.error = frame.error, None
+                raise error
+        if failure is not None:
+            raise failure
+
+    def cancel(self, frame_id=None):
+        """Requests cancellation of the frame (default: the last one started);
+        a frame no longer in flight is not an error."""
+        fid = self.frame_id if frame_id is None else _u64(frame_id, "frame_id")
+        lib.isocast_renderer_cancel(self._ptr(), fid)
+
+    def render(self, callback=None):
+        """Renders one frame and blocks until it is done (see
+        :meth:`render_async` for ``callback``); returns the frame id.
+        Interrupted (Ctrl-C), it cancels the frame and waits for it first."""
+        fid = self.render_async(callback)
+        try:
+            self.wait(fid)
+        except Exception:
+            raise
+        except BaseException:                        # KeyboardInterrupt and the like
+            ptr = self._p
+            if ptr:
+                try:
+                    lib.isocast_renderer_cancel(ptr, fid)
+                    lib.isocast_renderer_wait(ptr, fid, -1)
+                except IsocastError:
+                    pass
+                self._pending.pop(fid, None)
+            raise
+        return fid
+
+    # -- output
+    def _read_channel(self, channel, alloc):
+        """Reads a channel into alloc(width, height, pixel_size) -> (buffer, nbytes, result).
+
+        The size of the last finished frame comes from get_stats; if another
+        thread finishes a frame between that and the copy (the copy then
+        fails for a larger frame, or holds the wrong one), the frame id moves
+        and the read is done again, so the result never mixes two frames."""
+        ptr = self._ptr()
+        ch = _i32(channel, "channel")
+        px = lib.isocast_channel_pixel_size(ch)
+        if px == 0:                                  # let the library report the unknown channel
+            lib.isocast_renderer_read_channel(ptr, ch, ctypes.byref(ctypes.c_char()), 1)
+        s = _ffi.FrameStats()
+        lib.isocast_renderer_get_stats(ptr, byref(s))
+        while True:
+            frame = s.frame_id
+            buf, nbytes, result = alloc(s.width, s.height, px)
+            try:
+                lib.isocast_renderer_read_channel(ptr, ch, buf, nbytes)
+            except IsocastError as e:
+                if e.code != Status.INVALID_ARGUMENT:
+                    raise
+                lib.isocast_renderer_get_stats(ptr, byref(s))
+                if s.frame_id == frame:
+                    raise
+                continue
+            lib.isocast_renderer_get_stats(ptr, byref(s))
+            if s.frame_id == frame:
+                return result
+
+    def read_bytes(self, channel):
+        """The last finished frame's channel as bytes, row 0 at the top, tightly packed."""
+        def alloc(w, h, px):
+            cbuf = ctypes.create_string_buffer(w * h * px)
+            return cbuf, len(cbuf), cbuf
+        return self._read_channel(channel, alloc).raw
+
+    def read(self, channel):
+        """The last finished frame's channel: a numpy array shaped (h, w) or
+        (h, w, c) -- COLOR uint8 (h, w, 4), DEPTH float32 (h, w), NORMAL
+        float32 (h, w, 3), CELL uint32 (h, w) -- or bytes without numpy."""
+        if _np is None:
+            return self.read_bytes(channel)
+
+        def alloc(w, h, px):
+            dtype, comps = _CHANNEL_LAYOUT.get(channel, ("uint8", px))
+            arr = _np.empty((h, w, comps) if comps > 1 else (h, w), dtype=dtype)
+            return arr.ctypes.data, arr.nbytes, arr
+        return self._read_channel(channel, alloc)
+
+    def write_png(self, path):
+        """The colour channel as an 8-bit RGBA PNG."""
+        lib.isocast_renderer_write_png(self._ptr(), os.fsencode(path))
+
+    def write_depth_png(self, path):
+        """The depth channel as a 16-bit grey PNG (near bright, no hit 0)."""
+        lib.isocast_renderer_write_depth_png(self._ptr(), os.fsencode(path))
+
+    def stats(self):
+        """Statistics of the last finished frame (isocast_frame_stats) as a dict."""
+        s = _ffi.FrameStats()
+        lib.isocast_renderer_get_stats(self._ptr(), byref(s))
+        return _stats_dict(s)
+
+    def thread_stats(self, thread):
+        """Statistics of one thread (0 .. stats()['num_threads'] - 1) as a dict."""
+        s = _ffi.ThreadStats()
+        lib.isocast_renderer_get_thread_stats(self._ptr(), _u32(thread, "thread"), byref(s))
+        return _to_python(s)
+
+
+# ---- interpreter exit ------------------------------------------------------------
+def _close_all_at_exit():
+    """Closes what is still open while the interpreter can still run the
+    callbacks: renderers first (their frames cancelled and waited for), then
+    indices, then volumes; then gives a library thread that drops the last
+    reference of a borrowed volume a moment to run its release_fn."""
+    for h in sorted(list(_live), key=lambda h: h._exit_order):
+        try:
+            h.close()
+        except Exception:
+            pass
+    deadline = time.monotonic() + 2.0
+    while _borrowed and time.monotonic() < deadline:
+        time.sleep(0.001)
+
+
+atexit.register(_close_all_at_exit)
