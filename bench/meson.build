@@ -17,3 +17,33 @@ test('bench-hybrid-smoke', isocast_bench_hybrid, suite: 'bench', timeout: 120,
          '--json', bench_out / 'bench-hybrid-smoke.json',
          '--markdown', bench_out / 'bench-hybrid-smoke.md',
          '--plot', bench_out / 'bench-hybrid-smoke.png'])
+
+# Thread scaling per scheduler (the paper's section 6.6, Tables 10 and 11).
+isocast_bench_scaling = executable('isocast-bench-scaling', 'scaling_bench.c',
+  dependencies: [isocast_dep, m_dep])
+
+test('bench-scaling-smoke', isocast_bench_scaling, suite: 'bench', timeout: 120,
+  args: ['--dataset', 'ml', '--size', '32', '--images', '64', '--repeat', '1', '--views', 'far',
+         '--threads-max', '2',
+         '--json', bench_out / 'bench-scaling-smoke.json',
+         '--markdown', bench_out / 'bench-scaling-smoke.md'])
+
+# isocast-bench-accuracy: accuracy against time of every intersection method,
+# level and precision (docs/accuracy.md).  White box: it links the static copy
+# of the sources to re-trace each pixel in double through the internal tracer.
+isocast_bench_accuracy = executable('isocast-bench-accuracy', 'accuracy_bench.c',
+  link_with: bench_plot,
+  dependencies: [isocast_internal_dep, png_dep, m_dep, threads_dep])
+test('bench-accuracy-smoke', isocast_bench_accuracy, suite: 'bench', timeout: 120,
+  args: ['--quick', '--only', 'ml41,sphere41', '--image', '48', '--repeat', '1', '--grazing', '50',
+         '--threads', '1',
+         '--json', bench_out / 'bench-accuracy-smoke.json',
+         '--markdown', bench_out / 'bench-accuracy-smoke.md',
+         '--plot', bench_out / 'bench-accuracy-smoke.png'])
+
+# isocast-bench-layout: borrowed arrays read in the caller's linear layout
+# against the library's 4^3 bricks (docs/performance.md, "Sample layout").
+isocast_bench_layout = executable('isocast-bench-layout', 'layout_bench.c',
+  dependencies: [isocast_dep])
+test('bench-layout-smoke', isocast_bench_layout, suite: 'bench', timeout: 60,
+  args: ['--size', '24', '--image', '32', '--repeat', '1', '--threads', '1'])
