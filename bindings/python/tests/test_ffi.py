@@ -32,6 +32,12 @@ LAYOUT = {
     "isocast_index_info": (72, {"size": 0, "block_size": 8, "blocks": 12, "num_blocks": 24,
                                 "num_bono_nodes": 32, "bono_depth": 40, "reserved32": 44,
                                 "index_bytes": 48, "sample_bytes": 56, "build_ms": 64}),
+    "isocast_light": (32, {"type": 0, "vector": 4, "color": 16, "cast_shadows": 28}),
+    "isocast_isosurface": (24, {"value": 0, "color": 8, "opacity": 20}),
+    "isocast_frame_plan": (40, {"size": 0, "stages": 8, "num_isosurfaces": 12, "num_lights": 16,
+                                "num_shadow_lights": 20, "ao_samples": 24,
+                                "num_clip_planes": 28, "max_layers": 32,
+                                "secondary_rays_per_hit": 36}),
     "isocast_frame_stats": (176, {"size": 0, "frame_id": 8, "width": 16, "height": 20,
                                   "num_threads": 24, "render_mode": 28, "rays_cast": 32,
                                   "traversal_steps": 40, "cells_tested": 48, "hits": 56,
@@ -66,6 +72,8 @@ ENUMS = {
     "isocast_accuracy": (isocast.Accuracy, ("ISOCAST_ACCURACY_",)),
     "isocast_intersect_method": (isocast.IntersectMethod, ("ISOCAST_INTERSECT_",)),
     "isocast_precision": (isocast.Precision, ("ISOCAST_PRECISION_",)),
+    "isocast_light_type": (isocast.LightType, ("ISOCAST_LIGHT_",)),
+    "isocast_stage": (isocast.Stage, ("ISOCAST_STAGE_",)),
     "isocast_frame_event": (isocast.FrameEvent, ("ISOCAST_FRAME_",)),
     "isocast_channel": (isocast.Channel, ("ISOCAST_CHANNEL_",)),
 }
@@ -340,11 +348,56 @@ def test_struct_size_mismatch_is_abi_mismatch():
 def test_scalar_and_channel_sizes():
     assert [isocast.scalar_size(t) for t in isocast.ScalarType] == [1, 2, 2, 4, 8]
     assert isocast.scalar_size(0) == 0 and isocast.scalar_size(99) == 0
-    assert [isocast.channel_pixel_size(c) for c in isocast.Channel] == [4, 4, 12, 4]
+    assert [isocast.channel_pixel_size(c) for c in isocast.Channel] == [4, 4, 12, 4, 12, 4, 1]
     assert isocast.channel_pixel_size(0) == 0
     assert isocast.channel_mask(isocast.Channel.COLOR, isocast.Channel.DEPTH) == 6
     with pytest.raises(OverflowError):
         isocast.scalar_size(2 ** 40)
+
+
+def test_channel_layouts_match_the_pixel_sizes():
+    np = pytest.importorskip("numpy")
+    assert sorted(isocast._CHANNEL_LAYOUT) == sorted(isocast.Channel)
+    for ch, (dtype, comps) in isocast._CHANNEL_LAYOUT.items():
+        assert np.dtype(dtype).itemsize * comps == isocast.channel_pixel_size(ch), ch
+
+
+def test_scene_arrays_directly(renderer):
+    """The scene functions take arrays with their element size; a short
+    element size is refused, a longer one (a newer caller's struct) read by stride."""
+    lib, ptr = _ffi.lib, renderer._ptr()
+    lights = (_ffi.Light * 2)()
+    lights[0].type, lights[0].color = 1, _ffi.Vec3f(1, 1, 1)
+    lights[1].type, lights[1].vector, lights[1].color = 2, _ffi.Vec3f(0, 0, -1), _ffi.Vec3f(1, 1, 1)
+    lights[1].cast_shadows = 1
+    assert lib.isocast_renderer_set_lights(ptr, lights, 2, ctypes.sizeof(_ffi.Light)) == 0
+    with pytest.raises(isocast.IsocastError) as e:
+        lib.isocast_renderer_set_lights(ptr, lights, 2, ctypes.sizeof(_ffi.Light) - 4)
+    assert e.value.code == isocast.Status.INVALID_ARGUMENT and "element_size" in e.value.message
+
+    class Wider(ctypes.Structure):                      # a struct that grew by a field
+        _fields_ = [("s", _ffi.IsoSurface), ("extra", ctypes.c_double)]
+    wide = (Wider * 2)()
+    for i, v in enumerate((0.3, 0.6)):
+        wide[i].s.value, wide[i].s.color, wide[i].s.opacity = v, _ffi.Vec3f(1, 0, 0), 1.0
+        wide[i].extra = float("nan")
+    assert lib.isocast_renderer_set_isosurfaces(
+        ptr, ctypes.cast(wide, ctypes.POINTER(_ffi.IsoSurface)), 2, ctypes.sizeof(Wider)) == 0
+    planes = (ctypes.c_float * 4)(0, 0, 1, -5)
+    assert lib.isocast_renderer_set_clip_planes(ptr, planes, 1) == 0
+    assert lib.isocast_renderer_set_clip_planes(ptr, None, 0) == 0
+    plan = _ffi.FramePlan()
+    assert lib.isocast_renderer_get_plan(ptr, byref(plan)) == 0
+    assert (plan.num_lights, plan.num_shadow_lights, plan.num_isosurfaces) == (2, 1, 2)
+    assert plan.num_clip_planes == 0 and plan.stages & isocast.Stage.MULTI_ISO
+    short = _ffi.FramePlan()
+    short.size = 12                                     # a first-version caller: size + stages
+    assert lib.isocast_renderer_get_plan(ptr, byref(short)) == 0
+    assert short.stages == plan.stages and short.num_isosurfaces == 0
+    short.size = 8
+    with pytest.raises(isocast.IsocastError) as e:
+        lib.isocast_renderer_get_plan(ptr, byref(short))
+    assert e.value.code == isocast.Status.ABI_MISMATCH
 
 
 def test_ffi_render_sync_directly(renderer):

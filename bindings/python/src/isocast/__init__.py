@@ -30,7 +30,8 @@ import time
 import weakref
 from collections import namedtuple
 from ctypes import byref
-from enum import IntEnum
+from dataclasses import dataclass
+from enum import IntEnum, IntFlag
 
 from . import _ffi
 from ._ffi import IsocastError, lib
@@ -45,9 +46,10 @@ __version__ = "0.1.0"
 __all__ = [
     "IsocastError", "Status", "ScalarType", "Endian", "Generator", "Param", "RenderMode",
     "Schedule", "Curve", "Projection", "NormalMethod", "Accuracy", "IntersectMethod",
-    "Precision", "FrameEvent", "Channel", "Volume", "Index", "Renderer", "FrameEventInfo",
-    "VolumeInfo", "IndexInfo", "version", "version_number", "status_name", "scalar_size",
-    "channel_pixel_size", "channel_mask",
+    "Precision", "FrameEvent", "Channel", "LightType", "Stage", "Light", "IsoSurface",
+    "Volume", "Index", "Renderer", "FrameEventInfo", "VolumeInfo", "IndexInfo", "version",
+    "version_number", "status_name", "scalar_size", "channel_pixel_size", "channel_mask",
+    "stage_names",
 ]
 
 
@@ -116,6 +118,21 @@ class Param(IntEnum):
     INTERSECT_METHOD = 45
     INTERSECT_STEPS = 46
     PRECISION = 47
+    SPECULAR = 48
+    SHININESS = 49
+    AO_SAMPLES = 50
+    AO_RADIUS = 51
+    AO_SEED = 52
+    MAX_LAYERS = 53
+    CLIP_BOX = 54
+    CLIP_BOX_MIN = 55
+    CLIP_BOX_MAX = 56
+    CLIP_CAP = 57
+    FOG_START = 58
+    FOG_END = 59
+    FOG_COLOR = 60
+    BACKGROUND_BOTTOM = 61
+    BACKGROUND_GRADIENT = 62
 
 
 class RenderMode(IntEnum):
@@ -163,6 +180,30 @@ class Precision(IntEnum):
     DOUBLE = 2
 
 
+class LightType(IntEnum):
+    """isocast_light_type: what a :class:`Light`'s ``vector`` means."""
+    HEADLIGHT = 1          # from the eye, along each ray (vector unused)
+    DIRECTIONAL = 2        # vector: the direction the light travels
+    POINT = 3              # vector: the light's world position
+
+
+class Stage(IntFlag):
+    """isocast_stage: the bits of a frame plan's ``stage_mask``."""
+    TRACE = 1 << 0
+    MULTI_ISO = 1 << 1
+    LAYERS = 1 << 2
+    CLIP = 1 << 3
+    CAP = 1 << 4
+    NORMALS = 1 << 5
+    SHADE = 1 << 6
+    LIGHTS = 1 << 7
+    SPECULAR = 1 << 8
+    SHADOWS = 1 << 9
+    AO = 1 << 10
+    FOG = 1 << 11
+    GRADIENT = 1 << 12
+
+
 class FrameEvent(IntEnum):
     PROGRESS = 1
     DONE = 2
@@ -173,6 +214,9 @@ class Channel(IntEnum):
     DEPTH = 2
     NORMAL = 3
     CELL = 4
+    POSITION = 5
+    SURFACE_ID = 6
+    HIT_MASK = 7
 
 
 def _enum(cls, value):
@@ -197,6 +241,12 @@ _PARAM_TYPES = {
     Param.NORMAL_METHOD: "int", Param.SURFACE_COLOR: "vec3", Param.BACKGROUND_COLOR: "vec3",
     Param.AMBIENT: "float", Param.ACCURACY: "int", Param.INTERSECT_METHOD: "int",
     Param.INTERSECT_STEPS: "int", Param.PRECISION: "int",
+    Param.SPECULAR: "float", Param.SHININESS: "float", Param.AO_SAMPLES: "int",
+    Param.AO_RADIUS: "float", Param.AO_SEED: "int", Param.MAX_LAYERS: "int",
+    Param.CLIP_BOX: "int", Param.CLIP_BOX_MIN: "vec3", Param.CLIP_BOX_MAX: "vec3",
+    Param.CLIP_CAP: "int", Param.FOG_START: "float", Param.FOG_END: "float",
+    Param.FOG_COLOR: "vec3", Param.BACKGROUND_BOTTOM: "vec3",
+    Param.BACKGROUND_GRADIENT: "int",
 }
 _PARAM_ENUMS = {
     Param.RENDER_MODE: RenderMode, Param.TILE_CURVE: Curve, Param.SCHEDULE: Schedule,
@@ -210,6 +260,8 @@ _PARAM_KINDS = ("int", "float", "double", "vec3")
 _CHANNEL_LAYOUT = {
     Channel.COLOR: ("uint8", 4), Channel.DEPTH: ("float32", 1),
     Channel.NORMAL: ("float32", 3), Channel.CELL: ("uint32", 1),
+    Channel.POSITION: ("float32", 3), Channel.SURFACE_ID: ("int32", 1),
+    Channel.HIT_MASK: ("uint8", 1),
 }
 
 
@@ -247,6 +299,15 @@ def channel_mask(*channels):
     return mask
 
 
+def stage_names(mask):
+    """The names of the :class:`Stage` bits set in ``mask``, lowest bit first;
+    a bit this module does not know is named ``"BIT<n>"``."""
+    mask = operator.index(mask)
+    known = {int(m): m.name for m in Stage.__members__.values()}
+    return [known.get(1 << bit, "BIT%d" % bit)
+            for bit in range(mask.bit_length()) if mask >> bit & 1]
+
+
 def _i32(value, what):
     v = operator.index(value)
     if not -2 ** 31 <= v < 2 ** 31:
@@ -271,6 +332,13 @@ def _u64(value, what):
 def _vec3(value, what="vector"):
     x, y, z = (float(c) for c in value)
     return _ffi.Vec3f(x, y, z)
+
+
+def _floats(value, n, what):
+    v = tuple(float(c) for c in value)
+    if len(v) != n:
+        raise ValueError("%s needs %d values, got %d" % (what, n, len(v)))
+    return v
 
 
 def _dims3(dims):
@@ -313,6 +381,91 @@ IndexInfo = namedtuple("IndexInfo", [n for n, _ in _ffi.IndexInfo._fields_
                                      if n not in ("size", "reserved32")])
 IndexInfo.__doc__ = ("isocast_index_info: block size, blocks per axis, node counts, memory, "
                      "build time")
+
+
+# ---- scene -----------------------------------------------------------------------
+#: SURFACE_COLOR's default, the colour an :class:`IsoSurface` gets unless told.
+DEFAULT_SURFACE_COLOR = (0.9, 0.85, 0.75)
+
+
+@dataclass(frozen=True)
+class Light(object):
+    """One light of :meth:`Renderer.set_lights` (isocast_light).
+
+    ``type`` is a :class:`LightType` (an unknown int is kept as it is and
+    rejected by the library); ``vector`` is the direction the light travels
+    (DIRECTIONAL) or its world position (POINT), unused by a HEADLIGHT;
+    ``color`` the linear RGB intensity (>= 0); ``cast_shadows`` asks for hard
+    shadows traced through the index.  Prefer the constructors
+    :meth:`headlight`, :meth:`directional` and :meth:`point`.
+    """
+    type: int = LightType.HEADLIGHT
+    vector: tuple = (0.0, 0.0, 0.0)
+    color: tuple = (1.0, 1.0, 1.0)
+    cast_shadows: bool = False
+
+    def __post_init__(self):
+        object.__setattr__(self, "type", _enum(LightType, _i32(self.type, "light type")))
+        object.__setattr__(self, "vector", _floats(self.vector, 3, "vector"))
+        object.__setattr__(self, "color", _floats(self.color, 3, "color"))
+        object.__setattr__(self, "cast_shadows", bool(self.cast_shadows))
+
+    @classmethod
+    def headlight(cls, color=(1.0, 1.0, 1.0), cast_shadows=False):
+        """Light from the eye along each ray."""
+        return cls(LightType.HEADLIGHT, (0.0, 0.0, 0.0), color, cast_shadows)
+
+    @classmethod
+    def directional(cls, direction, color=(1.0, 1.0, 1.0), cast_shadows=False):
+        """A light at infinity travelling along ``direction`` (need not be unit)."""
+        return cls(LightType.DIRECTIONAL, direction, color, cast_shadows)
+
+    @classmethod
+    def point(cls, position, color=(1.0, 1.0, 1.0), cast_shadows=False):
+        """A light at a world position."""
+        return cls(LightType.POINT, position, color, cast_shadows)
+
+    def _to_c(self, out):
+        out.type = int(self.type)
+        out.vector = _ffi.Vec3f(*self.vector)
+        out.color = _ffi.Vec3f(*self.color)
+        out.cast_shadows = 1 if self.cast_shadows else 0
+
+
+@dataclass(frozen=True)
+class IsoSurface(object):
+    """One isosurface of :meth:`Renderer.set_isosurfaces` (isocast_isosurface):
+    the ``value``, its ``color`` (0..1) and ``opacity`` in (0, 1] -- below 1
+    the surfaces behind it show through (up to ``Param.MAX_LAYERS`` layers)."""
+    value: float
+    color: tuple = DEFAULT_SURFACE_COLOR
+    opacity: float = 1.0
+
+    def __post_init__(self):
+        object.__setattr__(self, "value", float(self.value))
+        object.__setattr__(self, "color", _floats(self.color, 3, "color"))
+        object.__setattr__(self, "opacity", float(self.opacity))
+
+    def _to_c(self, out):
+        out.value = self.value
+        out.color = _ffi.Vec3f(*self.color)
+        out.opacity = self.opacity
+
+
+def _scene_array(items, cls, ctype, what):
+    """A ctypes array of ``ctype`` from cls instances (or mappings of their fields)."""
+    items = list(items)
+    arr = (ctype * max(1, len(items)))()
+    for i, item in enumerate(items):
+        if isinstance(item, ctype):
+            arr[i] = item
+            continue
+        if isinstance(item, dict):
+            item = cls(**item)
+        elif not isinstance(item, cls):
+            raise TypeError("%s %d must be an isocast.%s, got %r" % (what, i, cls.__name__, item))
+        item._to_c(arr[i])
+    return arr, _u32(len(items), "count")
 
 
 # ---- handles -------------------------------------------------------------------
@@ -826,6 +979,50 @@ class Renderer(_Handle):
         (degrees, z up); zoom 1 frames the volume, 4 is the Close view."""
         lib.isocast_renderer_set_orbit(self._ptr(), float(phi_deg), float(theta_deg), float(zoom))
 
+    # -- scene
+    def set_lights(self, lights=()):
+        """Lights the scene with 1..8 :class:`Light` objects; an empty list
+        restores the single headlight without shadows.  Staged like the
+        parameters.  More than 8, a bad type, vector or colour: IsocastError."""
+        arr, n = _scene_array(lights, Light, _ffi.Light, "light")
+        lib.isocast_renderer_set_lights(self._ptr(), arr if n else None, n,
+                                        ctypes.sizeof(_ffi.Light))
+
+    def set_isosurfaces(self, surfaces=()):
+        """Draws 1..8 :class:`IsoSurface` objects together (the first crossing
+        of any of them along a ray is its first hit); an empty list goes back
+        to ``Param.ISOVALUE`` alone.  More than 8, a non-finite value, a colour
+        outside 0..1 or an opacity outside (0, 1]: IsocastError."""
+        arr, n = _scene_array(surfaces, IsoSurface, _ffi.IsoSurface, "isosurface")
+        lib.isocast_renderer_set_isosurfaces(self._ptr(), arr if n else None, n,
+                                             ctypes.sizeof(_ffi.IsoSurface))
+
+    def set_clip_planes(self, planes=()):
+        """0..6 world clip planes, each 4 numbers (nx, ny, nz, d): points with
+        n.p + d >= 0 are kept.  More than 6, a non-finite value or a zero
+        normal: IsocastError; a plane without 4 values: ValueError."""
+        flat = []
+        for i, plane in enumerate(planes):
+            flat.extend(_floats(plane, 4, "clip plane %d" % i))
+        n = _u32(len(flat) // 4, "count")
+        arr = (ctypes.c_float * max(1, len(flat)))(*flat)
+        lib.isocast_renderer_set_clip_planes(self._ptr(), arr if n else None, n)
+
+    def plan(self):
+        """What a frame with the staged settings will run (isocast_frame_plan),
+        as a dict: ``stages`` the names of its stages (``"TRACE"``,
+        ``"NORMALS"``, ... lowest bit first; see :class:`Stage`),
+        ``stage_mask`` the raw bitmask, and the counts ``num_isosurfaces``,
+        ``num_lights``, ``num_shadow_lights``, ``ao_samples``,
+        ``num_clip_planes``, ``max_layers``, ``secondary_rays_per_hit``."""
+        s = _ffi.FramePlan()
+        lib.isocast_renderer_get_plan(self._ptr(), byref(s))
+        d = _to_python(s)
+        mask = d.pop("stages")
+        out = {"stages": stage_names(mask), "stage_mask": mask}
+        out.update(d)
+        return out
+
     # -- frames
     def render_async(self, callback=None):
         """Starts a frame and returns its id at once; finish it with :meth:`wait`.
@@ -952,7 +1149,9 @@ class Renderer(_Handle):
     def read(self, channel):
         """The last finished frame's channel: a numpy array shaped (h, w) or
         (h, w, c) -- COLOR uint8 (h, w, 4), DEPTH float32 (h, w), NORMAL
-        float32 (h, w, 3), CELL uint32 (h, w) -- or bytes without numpy."""
+        float32 (h, w, 3), CELL uint32 (h, w), POSITION float32 (h, w, 3),
+        SURFACE_ID int32 (h, w) (-1: no hit), HIT_MASK uint8 (h, w) -- or
+        bytes without numpy."""
         if _np is None:
             return self.read_bytes(channel)
 

@@ -121,6 +121,26 @@ class IndexInfo(_Versioned):
                 ("build_ms", c_double)]
 
 
+# ---- scene: lights, isosurfaces (plain arrays passed with their element size)
+class Light(Structure):
+    """isocast_light: ``type`` is an isocast_light_type; ``vector`` the
+    direction the light travels (DIRECTIONAL) or its position (POINT)."""
+    _fields_ = [("type", c_int), ("vector", Vec3f), ("color", Vec3f),
+                ("cast_shadows", c_uint32)]
+
+
+class IsoSurface(Structure):
+    """isocast_isosurface: an isovalue with its colour and opacity in (0, 1]."""
+    _fields_ = [("value", c_double), ("color", Vec3f), ("opacity", c_float)]
+
+
+class FramePlan(_Versioned):
+    _fields_ = [("size", c_size_t), ("stages", c_uint32), ("num_isosurfaces", c_uint32),
+                ("num_lights", c_uint32), ("num_shadow_lights", c_uint32),
+                ("ao_samples", c_uint32), ("num_clip_planes", c_uint32),
+                ("max_layers", c_uint32), ("secondary_rays_per_hit", c_uint32)]
+
+
 class FrameStats(_Versioned):
     _fields_ = [("size", c_size_t), ("frame_id", c_uint64),
                 ("width", c_uint32), ("height", c_uint32),
@@ -166,7 +186,9 @@ STRUCTS = {
     "isocast_vec3f": Vec3f, "isocast_volume_desc": VolumeDesc,
     "isocast_raw_desc": RawDesc, "isocast_generator_desc": GeneratorDesc,
     "isocast_volume_info": VolumeInfo, "isocast_index_desc": IndexDesc,
-    "isocast_index_info": IndexInfo, "isocast_frame_stats": FrameStats,
+    "isocast_index_info": IndexInfo, "isocast_light": Light,
+    "isocast_isosurface": IsoSurface, "isocast_frame_plan": FramePlan,
+    "isocast_frame_stats": FrameStats,
     "isocast_thread_stats": ThreadStats, "isocast_frame_info": FrameInfo,
 }
 
@@ -262,6 +284,12 @@ PROTOTYPES = [
     ("isocast_renderer_get_double", [RendererP, _ENUM, POINTER(c_double)], _ST, True),
     ("isocast_renderer_get_vec3", [RendererP, _ENUM, POINTER(Vec3f)], _ST, True),
     ("isocast_renderer_set_orbit", [RendererP, c_float, c_float, c_float], _ST, True),
+    # scene
+    ("isocast_renderer_set_lights", [RendererP, POINTER(Light), c_uint32, c_size_t], _ST, True),
+    ("isocast_renderer_set_isosurfaces", [RendererP, POINTER(IsoSurface), c_uint32, c_size_t],
+     _ST, True),
+    ("isocast_renderer_set_clip_planes", [RendererP, POINTER(c_float), c_uint32], _ST, True),
+    ("isocast_renderer_get_plan", [RendererP, POINTER(FramePlan)], _ST, True),
     # frames
     ("isocast_renderer_render", [RendererP, FRAME_FN, c_void_p, POINTER(c_uint64)], _ST, True),
     ("isocast_renderer_wait", [RendererP, c_uint64, c_int32], _ST, True),

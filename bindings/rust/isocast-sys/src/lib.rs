@@ -201,6 +201,21 @@ pub const ISOCAST_PARAM_ACCURACY: isocast_param = 44;
 pub const ISOCAST_PARAM_INTERSECT_METHOD: isocast_param = 45;
 pub const ISOCAST_PARAM_INTERSECT_STEPS: isocast_param = 46;
 pub const ISOCAST_PARAM_PRECISION: isocast_param = 47;
+pub const ISOCAST_PARAM_SPECULAR: isocast_param = 48;
+pub const ISOCAST_PARAM_SHININESS: isocast_param = 49;
+pub const ISOCAST_PARAM_AO_SAMPLES: isocast_param = 50;
+pub const ISOCAST_PARAM_AO_RADIUS: isocast_param = 51;
+pub const ISOCAST_PARAM_AO_SEED: isocast_param = 52;
+pub const ISOCAST_PARAM_MAX_LAYERS: isocast_param = 53;
+pub const ISOCAST_PARAM_CLIP_BOX: isocast_param = 54;
+pub const ISOCAST_PARAM_CLIP_BOX_MIN: isocast_param = 55;
+pub const ISOCAST_PARAM_CLIP_BOX_MAX: isocast_param = 56;
+pub const ISOCAST_PARAM_CLIP_CAP: isocast_param = 57;
+pub const ISOCAST_PARAM_FOG_START: isocast_param = 58;
+pub const ISOCAST_PARAM_FOG_END: isocast_param = 59;
+pub const ISOCAST_PARAM_FOG_COLOR: isocast_param = 60;
+pub const ISOCAST_PARAM_BACKGROUND_BOTTOM: isocast_param = 61;
+pub const ISOCAST_PARAM_BACKGROUND_GRADIENT: isocast_param = 62;
 
 pub type isocast_render_mode = c_int;
 pub const ISOCAST_MODE_STANDARD: isocast_render_mode = 1;
@@ -238,6 +253,65 @@ pub const ISOCAST_INTERSECT_MARMITT: isocast_intersect_method = 3;
 pub type isocast_precision = c_int;
 pub const ISOCAST_PRECISION_FLOAT: isocast_precision = 1;
 pub const ISOCAST_PRECISION_DOUBLE: isocast_precision = 2;
+
+// ---- Scene: lights, isosurfaces, clip planes -------------------------------------------
+pub type isocast_light_type = c_int;
+pub const ISOCAST_LIGHT_HEADLIGHT: isocast_light_type = 1;
+pub const ISOCAST_LIGHT_DIRECTIONAL: isocast_light_type = 2;
+pub const ISOCAST_LIGHT_POINT: isocast_light_type = 3;
+
+/// An array element of `isocast_renderer_set_lights` (pass
+/// `size_of::<isocast_light>()` as its element size).  `vector`: the direction
+/// the light travels (DIRECTIONAL) or its world position (POINT).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct isocast_light {
+    pub type_: isocast_light_type,
+    pub vector: isocast_vec3f,
+    pub color: isocast_vec3f,
+    pub cast_shadows: u32,
+}
+
+/// An array element of `isocast_renderer_set_isosurfaces` (element size
+/// `size_of::<isocast_isosurface>()`); `opacity` in (0, 1].
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct isocast_isosurface {
+    pub value: f64,
+    pub color: isocast_vec3f,
+    pub opacity: f32,
+}
+
+/// Bit flags of `isocast_frame_plan::stages`.
+pub type isocast_stage = c_int;
+pub const ISOCAST_STAGE_TRACE: isocast_stage = 1 << 0;
+pub const ISOCAST_STAGE_MULTI_ISO: isocast_stage = 1 << 1;
+pub const ISOCAST_STAGE_LAYERS: isocast_stage = 1 << 2;
+pub const ISOCAST_STAGE_CLIP: isocast_stage = 1 << 3;
+pub const ISOCAST_STAGE_CAP: isocast_stage = 1 << 4;
+pub const ISOCAST_STAGE_NORMALS: isocast_stage = 1 << 5;
+pub const ISOCAST_STAGE_SHADE: isocast_stage = 1 << 6;
+pub const ISOCAST_STAGE_LIGHTS: isocast_stage = 1 << 7;
+pub const ISOCAST_STAGE_SPECULAR: isocast_stage = 1 << 8;
+pub const ISOCAST_STAGE_SHADOWS: isocast_stage = 1 << 9;
+pub const ISOCAST_STAGE_AO: isocast_stage = 1 << 10;
+pub const ISOCAST_STAGE_FOG: isocast_stage = 1 << 11;
+pub const ISOCAST_STAGE_GRADIENT: isocast_stage = 1 << 12;
+
+/// Set `size` to `size_of::<isocast_frame_plan>()` (`ISOCAST_FRAME_PLAN_INIT`).
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct isocast_frame_plan {
+    pub size: usize,
+    pub stages: u32,
+    pub num_isosurfaces: u32,
+    pub num_lights: u32,
+    pub num_shadow_lights: u32,
+    pub ao_samples: u32,
+    pub num_clip_planes: u32,
+    pub max_layers: u32,
+    pub secondary_rays_per_hit: u32,
+}
 
 // ---- Frames ---------------------------------------------------------------------------
 pub type isocast_frame_event = c_int;
@@ -318,6 +392,9 @@ pub const ISOCAST_CHANNEL_COLOR: isocast_channel = 1;
 pub const ISOCAST_CHANNEL_DEPTH: isocast_channel = 2;
 pub const ISOCAST_CHANNEL_NORMAL: isocast_channel = 3;
 pub const ISOCAST_CHANNEL_CELL: isocast_channel = 4;
+pub const ISOCAST_CHANNEL_POSITION: isocast_channel = 5;
+pub const ISOCAST_CHANNEL_SURFACE_ID: isocast_channel = 6;
+pub const ISOCAST_CHANNEL_HIT_MASK: isocast_channel = 7;
 
 /// `ISOCAST_CHANNEL_BIT(c)`: the bit of a channel in `ISOCAST_PARAM_CHANNELS`.
 pub const fn ISOCAST_CHANNEL_BIT(c: isocast_channel) -> c_int {
@@ -384,6 +461,22 @@ extern "C" {
         theta_deg: f32,
         zoom: f32,
     ) -> isocast_status;
+
+    pub fn isocast_renderer_set_lights(
+        r: *mut isocast_renderer,
+        lights: *const isocast_light,
+        count: u32,
+        element_size: usize,
+    ) -> isocast_status;
+    pub fn isocast_renderer_set_isosurfaces(
+        r: *mut isocast_renderer,
+        surfaces: *const isocast_isosurface,
+        count: u32,
+        element_size: usize,
+    ) -> isocast_status;
+    pub fn isocast_renderer_set_clip_planes(r: *mut isocast_renderer, planes: *const f32, count: u32)
+        -> isocast_status;
+    pub fn isocast_renderer_get_plan(r: *mut isocast_renderer, out: *mut isocast_frame_plan) -> isocast_status;
 
     pub fn isocast_renderer_render(
         r: *mut isocast_renderer,

@@ -44,7 +44,7 @@ fn rust_text() -> &'static str {
 // --------------------------------------------------------------- tokenizer ---
 
 /// Identifiers, numbers, string literals and single punctuation characters
-/// (`->` and `::` kept whole).
+/// (`->`, `::` and `<<` kept whole, so that a shift is never taken for brackets).
 fn tokenize(s: &str) -> Vec<String> {
     let b = s.as_bytes();
     let mut out = Vec::new();
@@ -67,7 +67,10 @@ fn tokenize(s: &str) -> Vec<String> {
             }
             i += 1;
             out.push(s[st..i.min(b.len())].to_string());
-        } else if (c == '-' && b.get(i + 1) == Some(&b'>')) || (c == ':' && b.get(i + 1) == Some(&b':')) {
+        } else if (c == '-' && b.get(i + 1) == Some(&b'>'))
+            || (c == ':' && b.get(i + 1) == Some(&b':'))
+            || (c == '<' && b.get(i + 1) == Some(&b'<'))
+        {
             out.push(s[i..i + 2].to_string());
             i += 2;
         } else {
@@ -328,8 +331,7 @@ fn parse_header(text: &str) -> CApi {
                 for e in split_top(&d[4..d.len() - 2], ",") {
                     let v = if e.len() > 1 {
                         assert_eq!(e[1], "=", "enumerator {e:?}");
-                        let s: String = e[2..].concat();
-                        s.parse::<i64>().unwrap_or_else(|_| panic!("enumerator value {s:?}"))
+                        eval_int(&e[2..]).unwrap_or_else(|| panic!("enumerator value {:?}", e[2..].concat()))
                     } else {
                         next
                     };
@@ -368,6 +370,53 @@ fn parse_header(text: &str) -> CApi {
     api
 }
 
+/// The value of an integer constant expression as the header and src/lib.rs
+/// write them: literals (decimal or hex, C suffixes allowed), unary `-`,
+/// parentheses, `<<` and `|`.  None for anything else.
+fn eval_int(tokens: &[String]) -> Option<i64> {
+    fn literal(t: &str) -> Option<i64> {
+        let t = t.trim_end_matches(['u', 'U', 'l', 'L']);
+        match t.strip_prefix("0x").or_else(|| t.strip_prefix("0X")) {
+            Some(hex) => i64::from_str_radix(hex, 16).ok(),
+            None => t.parse().ok(),
+        }
+    }
+    // or := shift ('|' shift)*;  shift := unary ('<<' unary)*;  unary := '-' unary | '(' or ')' | literal
+    fn or(t: &[String], i: &mut usize) -> Option<i64> {
+        let mut v = shift(t, i)?;
+        while t.get(*i).map(String::as_str) == Some("|") {
+            *i += 1;
+            v |= shift(t, i)?;
+        }
+        Some(v)
+    }
+    fn shift(t: &[String], i: &mut usize) -> Option<i64> {
+        let mut v = unary(t, i)?;
+        while t.get(*i).map(String::as_str) == Some("<<") {
+            *i += 1;
+            let by = unary(t, i)?;
+            v = v.checked_shl(u32::try_from(by).ok()?)?;
+        }
+        Some(v)
+    }
+    fn unary(t: &[String], i: &mut usize) -> Option<i64> {
+        let tok = t.get(*i)?.as_str();
+        *i += 1;
+        match tok {
+            "-" => unary(t, i).map(|v| -v),
+            "(" => {
+                let v = or(t, i)?;
+                (t.get(*i).map(String::as_str) == Some(")")).then(|| *i += 1)?;
+                Some(v)
+            }
+            lit => literal(lit),
+        }
+    }
+    let mut i = 0;
+    let v = or(tokens, &mut i)?;
+    (i == tokens.len()).then_some(v)
+}
+
 // --------------------------------------------------------------- Rust side ---
 
 #[derive(Default, Debug)]
@@ -376,7 +425,7 @@ struct RustApi {
     structs: BTreeMap<String, (bool, Vec<(String, String)>)>, // (repr(C), fields)
     opaque: BTreeSet<String>,
     type_aliases: BTreeMap<String, String>,
-    consts: BTreeMap<String, (String, String)>, // name -> (type, value)
+    consts: BTreeMap<String, (String, Vec<String>)>, // name -> (type, value tokens)
 }
 
 fn norm(ty: &str) -> String {
@@ -455,7 +504,7 @@ fn parse_rust(text: &str) -> RustApi {
         if t(0) == "pub" && t(1) == "const" && t(2) != "fn" {
             let end = tokens[i..].iter().position(|x| x == ";").unwrap() + i;
             let eq = tokens[i..end].iter().position(|x| x == "=").unwrap() + i;
-            api.consts.insert(tokens[i + 2].clone(), (tokens[i + 4..eq].join(" "), tokens[eq + 1..end].concat()));
+            api.consts.insert(tokens[i + 2].clone(), (tokens[i + 4..eq].join(" "), tokens[eq + 1..end].to_vec()));
             i = end + 1;
             continue;
         }
@@ -503,7 +552,7 @@ fn rust_field_name(c: &str) -> String {
 #[test]
 fn header_parses() {
     let api = parse_header(&header_text());
-    assert!(api.functions.len() >= 39, "only {} functions found", api.functions.len());
+    assert!(api.functions.len() >= 43, "only {} functions found", api.functions.len());
     assert!(api.functions.contains_key("isocast_renderer_render"));
     assert_eq!(api.opaque.len(), 3);
     assert!(api.structs.contains_key("isocast_frame_info"));
@@ -524,6 +573,27 @@ fn header_parses() {
     let vd = &api.structs["isocast_volume_desc"];
     assert!(vd.iter().any(|f| f.0 == "dims" && f.1 == norm("[u32; 3]")));
     assert!(vd.iter().any(|f| f.0 == "data" && f.1 == "*const c_void"));
+    // Enumerator values: negative, and the stage flags written as shifts.
+    let value = |e: &str, n: &str| api.enums[e].iter().find(|(k, _)| k == n).map(|&(_, v)| v);
+    assert_eq!(value("isocast_status", "ISOCAST_ERR_INTERNAL"), Some(-99));
+    assert_eq!(value("isocast_stage", "ISOCAST_STAGE_TRACE"), Some(1));
+    assert_eq!(value("isocast_stage", "ISOCAST_STAGE_GRADIENT"), Some(1 << 12));
+    assert_eq!(api.enums["isocast_stage"].len(), 13);
+    let planes = &api.functions["isocast_renderer_set_clip_planes"];
+    assert_eq!(planes.1, vec!["*mut isocast_renderer", "*const f32", "u32"]);
+}
+
+#[test]
+fn integer_expressions() {
+    let e = |s: &str| eval_int(&tokenize(s));
+    assert_eq!(e("47"), Some(47));
+    assert_eq!(e("-99"), Some(-99));
+    assert_eq!(e("1 << 10"), Some(1024));
+    assert_eq!(e("(1 << 2) | 1"), Some(5));
+    assert_eq!(e("0x10u"), Some(16));
+    assert_eq!(e("1 <"), None);
+    assert_eq!(e("A"), None);
+    assert_eq!(e("1 2"), None);
 }
 
 #[test]
@@ -586,7 +656,7 @@ fn enums_match_header() {
         }
         for (e, v) in values {
             match rust.consts.get(e) {
-                Some((ty, rv)) if ty == name && rv == &v.to_string() => {}
+                Some((ty, rv)) if ty == name && eval_int(rv) == Some(*v) => {}
                 other => bad.push(format!("{e}: header {name} = {v}, src/lib.rs {other:?}")),
             }
         }
@@ -661,6 +731,10 @@ fn all_symbols_link() {
         isocast_renderer_get_double,
         isocast_renderer_get_vec3,
         isocast_renderer_set_orbit,
+        isocast_renderer_set_lights,
+        isocast_renderer_set_isosurfaces,
+        isocast_renderer_set_clip_planes,
+        isocast_renderer_get_plan,
         isocast_renderer_render,
         isocast_renderer_wait,
         isocast_renderer_cancel,
@@ -741,6 +815,11 @@ fn lp64_layout() {
         layout!(isocast_index_info, 72, 8, { size: 0, block_size: 8, blocks: 12, num_blocks: 24,
             num_bono_nodes: 32, bono_depth: 40, reserved32: 44, index_bytes: 48, sample_bytes: 56,
             build_ms: 64 }),
+        layout!(isocast_light, 32, 4, { type_: 0, vector: 4, color: 16, cast_shadows: 28 }),
+        layout!(isocast_isosurface, 24, 8, { value: 0, color: 8, opacity: 20 }),
+        layout!(isocast_frame_plan, 40, 8, { size: 0, stages: 8, num_isosurfaces: 12, num_lights: 16,
+            num_shadow_lights: 20, ao_samples: 24, num_clip_planes: 28, max_layers: 32,
+            secondary_rays_per_hit: 36 }),
         layout!(isocast_frame_stats, 176, 8, { size: 0, frame_id: 8, width: 16, height: 20,
             num_threads: 24, render_mode: 28, rays_cast: 32, traversal_steps: 40, cells_tested: 48,
             hits: 56, misses: 64, bono_nodes_visited: 72, blocks_projected: 80, lists_empty: 88,

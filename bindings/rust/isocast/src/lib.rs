@@ -318,6 +318,36 @@ c_enum! {
         IntersectSteps = sys::ISOCAST_PARAM_INTERSECT_STEPS,
         /// int, [`Precision`].
         Precision = sys::ISOCAST_PARAM_PRECISION,
+        /// float, Blinn-Phong strength, 0 = off.
+        Specular = sys::ISOCAST_PARAM_SPECULAR,
+        /// float, the specular exponent, default 32.
+        Shininess = sys::ISOCAST_PARAM_SHININESS,
+        /// int, 0 = off, else 1..256 ambient-occlusion rays per hit.
+        AoSamples = sys::ISOCAST_PARAM_AO_SAMPLES,
+        /// float, world length of the AO rays (> 0).
+        AoRadius = sys::ISOCAST_PARAM_AO_RADIUS,
+        /// int, seed of the stratified AO rays.
+        AoSeed = sys::ISOCAST_PARAM_AO_SEED,
+        /// int, 1..16: translucent layers composited front to back, default 4.
+        MaxLayers = sys::ISOCAST_PARAM_MAX_LAYERS,
+        /// int, 1 = clip to ClipBoxMin..ClipBoxMax.
+        ClipBox = sys::ISOCAST_PARAM_CLIP_BOX,
+        /// vec3, world.
+        ClipBoxMin = sys::ISOCAST_PARAM_CLIP_BOX_MIN,
+        /// vec3, world.
+        ClipBoxMax = sys::ISOCAST_PARAM_CLIP_BOX_MAX,
+        /// int, 1 (default) = show the cut face of the solid where a clip cuts it.
+        ClipCap = sys::ISOCAST_PARAM_CLIP_CAP,
+        /// float, world distance where depth cueing starts; off unless FogEnd > FogStart.
+        FogStart = sys::ISOCAST_PARAM_FOG_START,
+        /// float, world distance of full fog.
+        FogEnd = sys::ISOCAST_PARAM_FOG_END,
+        /// vec3, 0..1.
+        FogColor = sys::ISOCAST_PARAM_FOG_COLOR,
+        /// vec3: the bottom colour of the background gradient.
+        BackgroundBottom = sys::ISOCAST_PARAM_BACKGROUND_BOTTOM,
+        /// int, 0 (default) or 1: an opaque gradient behind the surfaces.
+        BackgroundGradient = sys::ISOCAST_PARAM_BACKGROUND_GRADIENT,
     }
 }
 
@@ -386,6 +416,12 @@ c_enum! {
         Normal = sys::ISOCAST_CHANNEL_NORMAL,
         /// u32 linear cell index, u32::MAX: no hit.
         Cell = sys::ISOCAST_CHANNEL_CELL,
+        /// 3 x f32 world position of the hit, 0: no hit.
+        Position = sys::ISOCAST_CHANNEL_POSITION,
+        /// i32 index of the isosurface hit first, -1: no hit.
+        SurfaceId = sys::ISOCAST_CHANNEL_SURFACE_ID,
+        /// u8, 1 where a surface was hit, else 0.
+        HitMask = sys::ISOCAST_CHANNEL_HIT_MASK,
     }
 }
 
@@ -398,6 +434,168 @@ impl Channel {
     pub fn pixel_size(self) -> usize {
         unsafe { sys::isocast_channel_pixel_size(self.raw()) }
     }
+}
+
+c_enum! {
+    /// `isocast_light_type`: what a [`Light`]'s `vector` means.
+    pub enum LightType {
+        /// From the eye, along each ray (`vector` unused).
+        Headlight = sys::ISOCAST_LIGHT_HEADLIGHT,
+        /// `vector`: the direction the light travels.
+        Directional = sys::ISOCAST_LIGHT_DIRECTIONAL,
+        /// `vector`: the light's world position.
+        Point = sys::ISOCAST_LIGHT_POINT,
+    }
+}
+
+c_enum! {
+    /// `isocast_stage`: one bit of [`FramePlan::stages`].
+    pub enum Stage {
+        /// Primary rays.
+        Trace = sys::ISOCAST_STAGE_TRACE,
+        /// The several-isovalue traversal.
+        MultiIso = sys::ISOCAST_STAGE_MULTI_ISO,
+        /// Translucent layers composited.
+        Layers = sys::ISOCAST_STAGE_LAYERS,
+        /// Clip planes or box.
+        Clip = sys::ISOCAST_STAGE_CLIP,
+        /// Capped cut faces.
+        Cap = sys::ISOCAST_STAGE_CAP,
+        /// Normals at hits.
+        Normals = sys::ISOCAST_STAGE_NORMALS,
+        /// Colour shading.
+        Shade = sys::ISOCAST_STAGE_SHADE,
+        /// Lights other than the one headlight.
+        Lights = sys::ISOCAST_STAGE_LIGHTS,
+        Specular = sys::ISOCAST_STAGE_SPECULAR,
+        /// Shadow rays.
+        Shadows = sys::ISOCAST_STAGE_SHADOWS,
+        /// Ambient-occlusion rays.
+        Ao = sys::ISOCAST_STAGE_AO,
+        Fog = sys::ISOCAST_STAGE_FOG,
+        /// Background gradient.
+        Gradient = sys::ISOCAST_STAGE_GRADIENT,
+    }
+}
+
+impl Stage {
+    /// The stage's bit in [`FramePlan::stages`].
+    pub fn bit(self) -> u32 {
+        self.raw() as u32
+    }
+}
+
+// ====================================================================== scene ==
+
+/// One light of [`Renderer::set_lights`] (`isocast_light`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Light {
+    pub kind: LightType,
+    /// The direction the light travels ([`LightType::Directional`], need not
+    /// be unit) or its world position ([`LightType::Point`]).
+    pub vector: [f32; 3],
+    /// Linear RGB intensity, each >= 0.
+    pub color: [f32; 3],
+    /// Hard shadows traced through the index.
+    pub cast_shadows: bool,
+}
+
+impl Light {
+    /// White light from the eye along each ray.
+    pub fn headlight() -> Light {
+        Light { kind: LightType::Headlight, vector: [0.0; 3], color: [1.0; 3], cast_shadows: false }
+    }
+    /// White light at infinity travelling along `direction`.
+    pub fn directional(direction: [f32; 3]) -> Light {
+        Light { kind: LightType::Directional, vector: direction, ..Light::headlight() }
+    }
+    /// White light at a world position.
+    pub fn point(position: [f32; 3]) -> Light {
+        Light { kind: LightType::Point, vector: position, ..Light::headlight() }
+    }
+    pub fn color(mut self, color: [f32; 3]) -> Light {
+        self.color = color;
+        self
+    }
+    pub fn shadows(mut self, cast_shadows: bool) -> Light {
+        self.cast_shadows = cast_shadows;
+        self
+    }
+    fn raw(&self) -> sys::isocast_light {
+        sys::isocast_light {
+            type_: self.kind.raw(),
+            vector: vec3(self.vector),
+            color: vec3(self.color),
+            cast_shadows: self.cast_shadows as u32,
+        }
+    }
+}
+
+impl Default for Light {
+    fn default() -> Light {
+        Light::headlight()
+    }
+}
+
+/// One isosurface of [`Renderer::set_isosurfaces`] (`isocast_isosurface`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IsoSurface {
+    pub value: f64,
+    /// 0..1.
+    pub color: [f32; 3],
+    /// (0, 1]: below 1 the surfaces behind show through ([`Param::MaxLayers`]).
+    pub opacity: f32,
+}
+
+impl IsoSurface {
+    /// [`Param::SurfaceColor`]'s default colour.
+    pub const DEFAULT_COLOR: [f32; 3] = [0.9, 0.85, 0.75];
+
+    /// An opaque isosurface of the default colour.
+    pub fn new(value: f64) -> IsoSurface {
+        IsoSurface { value, color: IsoSurface::DEFAULT_COLOR, opacity: 1.0 }
+    }
+    pub fn color(mut self, color: [f32; 3]) -> IsoSurface {
+        self.color = color;
+        self
+    }
+    pub fn opacity(mut self, opacity: f32) -> IsoSurface {
+        self.opacity = opacity;
+        self
+    }
+    fn raw(&self) -> sys::isocast_isosurface {
+        sys::isocast_isosurface { value: self.value, color: vec3(self.color), opacity: self.opacity }
+    }
+}
+
+/// What a frame with the staged settings will run (`isocast_frame_plan`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FramePlan {
+    /// Bitmask of [`Stage::bit`]s (bits unknown to this crate included).
+    pub stages: u32,
+    pub num_isosurfaces: u32,
+    pub num_lights: u32,
+    pub num_shadow_lights: u32,
+    pub ao_samples: u32,
+    pub num_clip_planes: u32,
+    pub max_layers: u32,
+    /// Shadow + AO rays per shaded hit (at most).
+    pub secondary_rays_per_hit: u32,
+}
+
+impl FramePlan {
+    /// True if the plan runs `stage`.
+    pub fn has(&self, stage: Stage) -> bool {
+        self.stages & stage.bit() != 0
+    }
+    /// The stages this crate knows that the plan runs, lowest bit first.
+    pub fn stage_list(&self) -> Vec<Stage> {
+        Stage::ALL.iter().copied().filter(|&s| self.has(s)).collect()
+    }
+}
+
+fn count_u32(n: usize, what: &str) -> Result<u32> {
+    u32::try_from(n).map_err(|_| Error::local(sys::ISOCAST_ERR_INVALID_ARGUMENT, format!("{n} {what}: too many")))
 }
 
 // ===================================================================== volume ==
@@ -997,6 +1195,54 @@ impl Renderer {
         self.set_int(Param::Channels, channels.iter().fold(0, |m, c| m | c.bit()))
     }
 
+    // ---- scene: staged like the parameters ----------------------------------------
+
+    /// 1..8 lights; an empty slice restores the one headlight without shadows.
+    /// More than 8, a bad vector or a negative colour: [`ErrorKind::InvalidArgument`].
+    pub fn set_lights(&mut self, lights: &[Light]) -> Result<()> {
+        let raw: Vec<sys::isocast_light> = lights.iter().map(Light::raw).collect();
+        let n = count_u32(raw.len(), "lights")?;
+        let p = if raw.is_empty() { ptr::null() } else { raw.as_ptr() };
+        check(unsafe { sys::isocast_renderer_set_lights(self.ptr(), p, n, size_of::<sys::isocast_light>()) })
+    }
+
+    /// 1..8 isosurfaces drawn together (the first hit along a ray is the first
+    /// crossing of any of them); an empty slice goes back to [`Param::Isovalue`]
+    /// alone.  More than 8, a non-finite value, a colour outside 0..1 or an
+    /// opacity outside (0, 1]: [`ErrorKind::InvalidArgument`].
+    pub fn set_isosurfaces(&mut self, surfaces: &[IsoSurface]) -> Result<()> {
+        let raw: Vec<sys::isocast_isosurface> = surfaces.iter().map(IsoSurface::raw).collect();
+        let n = count_u32(raw.len(), "isosurfaces")?;
+        let p = if raw.is_empty() { ptr::null() } else { raw.as_ptr() };
+        check(unsafe { sys::isocast_renderer_set_isosurfaces(self.ptr(), p, n, size_of::<sys::isocast_isosurface>()) })
+    }
+
+    /// 0..6 world clip planes `[nx, ny, nz, d]`: points with n.p + d >= 0 are
+    /// kept.  More than 6, a non-finite value or a zero normal:
+    /// [`ErrorKind::InvalidArgument`].
+    pub fn set_clip_planes(&mut self, planes: &[[f32; 4]]) -> Result<()> {
+        let n = count_u32(planes.len(), "clip planes")?;
+        let p = if planes.is_empty() { ptr::null() } else { planes.as_ptr().cast::<f32>() };
+        check(unsafe { sys::isocast_renderer_set_clip_planes(self.ptr(), p, n) })
+    }
+
+    /// What a frame with the staged settings will run.
+    pub fn plan(&self) -> Result<FramePlan> {
+        let mut p: sys::isocast_frame_plan = unsafe { std::mem::zeroed() };
+        p.size = size_of::<sys::isocast_frame_plan>();
+        check(unsafe { sys::isocast_renderer_get_plan(self.ptr(), &mut p) })?;
+        Ok(FramePlan {
+            stages: p.stages,
+            num_isosurfaces: p.num_isosurfaces,
+            num_lights: p.num_lights,
+            num_shadow_lights: p.num_shadow_lights,
+            ao_samples: p.ao_samples,
+            num_clip_planes: p.num_clip_planes,
+            max_layers: p.max_layers,
+            secondary_rays_per_hit: p.secondary_rays_per_hit,
+        })
+    }
+
     // ---- frames ----------------------------------------------------------------
 
     /// Renders one frame and blocks until it is done.  `progress` is called
@@ -1086,6 +1332,22 @@ impl Renderer {
     /// Needs [`Channel::Cell`] in [`Param::Channels`].
     pub fn read_cell(&self) -> Result<Vec<u32>> {
         self.read(Channel::Cell, 1)
+    }
+    /// World position of the hit per pixel, 0 where nothing was hit.  Needs
+    /// [`Channel::Position`] in [`Param::Channels`].
+    pub fn read_position(&self) -> Result<Vec<[f32; 3]>> {
+        self.read(Channel::Position, 1)
+    }
+    /// Index of the isosurface hit first per pixel (into the slice given to
+    /// [`Renderer::set_isosurfaces`]; 0 for the default scene), -1 where nothing
+    /// was hit.  Needs [`Channel::SurfaceId`] in [`Param::Channels`].
+    pub fn read_surface_id(&self) -> Result<Vec<i32>> {
+        self.read(Channel::SurfaceId, 1)
+    }
+    /// 1 where a surface was hit, else 0.  Needs [`Channel::HitMask`] in
+    /// [`Param::Channels`].
+    pub fn read_hit_mask(&self) -> Result<Vec<u8>> {
+        self.read(Channel::HitMask, 1)
     }
 
     /// The colour as an 8-bit RGBA PNG.

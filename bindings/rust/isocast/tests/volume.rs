@@ -31,11 +31,22 @@ fn sizes() {
         assert_eq!(ScalarType::from_raw(t.raw()), Some(t));
     }
     assert_eq!(ScalarType::from_raw(0), None);
-    let want = [(Channel::Color, 4), (Channel::Depth, 4), (Channel::Normal, 12), (Channel::Cell, 4)];
+    let want = [
+        (Channel::Color, 4),
+        (Channel::Depth, 4),
+        (Channel::Normal, 12),
+        (Channel::Cell, 4),
+        (Channel::Position, 12),
+        (Channel::SurfaceId, 4),
+        (Channel::HitMask, 1),
+    ];
+    assert_eq!(want.len(), Channel::ALL.len());
     for (c, n) in want {
         assert_eq!(c.pixel_size(), n, "{c:?}");
         assert_eq!(c.bit(), 1 << c.raw());
     }
+    let bits: Vec<u32> = Stage::ALL.iter().map(|s| s.bit()).collect();
+    assert_eq!(bits, (0..13).map(|b| 1u32 << b).collect::<Vec<_>>(), "one bit per stage, in order");
 }
 
 #[test]
@@ -330,7 +341,17 @@ fn safe_enums_cover_the_raw_constants() {
         let Some((name, rest)) = rest.split_once(':') else { continue };
         let Some((ty, value)) = rest.split_once('=') else { continue };
         let (ty, value) = (ty.trim(), value.trim().trim_end_matches(';'));
-        let Ok(v) = value.parse::<i32>() else { continue };
+        // A literal, or a shift `a << b` (the stage flags).
+        let v = match value.split_once("<<") {
+            Some((a, b)) => match (a.trim().parse::<i32>(), b.trim().parse::<u32>()) {
+                (Ok(a), Ok(b)) => a << b,
+                _ => continue,
+            },
+            None => match value.parse::<i32>() {
+                Ok(v) => v,
+                Err(_) => continue,
+            },
+        };
         if name.starts_with("ISOCAST_VERSION_") {
             continue;
         }
@@ -348,6 +369,8 @@ fn safe_enums_cover_the_raw_constants() {
             "isocast_intersect_method" => IntersectMethod::from_raw(v).is_some(),
             "isocast_precision" => Precision::from_raw(v).is_some(),
             "isocast_channel" => Channel::from_raw(v).is_some(),
+            "isocast_light_type" => LightType::from_raw(v).is_some(),
+            "isocast_stage" => Stage::from_raw(v).is_some(),
             "isocast_frame_event" => true, // handled inside the callback trampoline
             "isocast_status" => {
                 v == 0 || (Error { code: v, name: String::new(), message: String::new() }).kind() != ErrorKind::Other
@@ -357,5 +380,5 @@ fn safe_enums_cover_the_raw_constants() {
         assert!(known, "{name} = {v} ({ty}) has no variant in the safe crate");
         checked += 1;
     }
-    assert!(checked > 60, "only {checked} constants parsed");
+    assert!(checked > 90, "only {checked} constants parsed");
 }
