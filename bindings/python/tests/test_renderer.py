@@ -385,11 +385,12 @@ def test_keyboard_interrupt_cancels_the_frame(renderer):
         state["n"] += 1
         if state["n"] == 1:
             _thread.interrupt_main()
-            time.sleep(0.25)                                    # keep the frame in flight
+        time.sleep(0.05)          # every event is slow: an uncancelled frame takes > 1.5 s
 
     with pytest.raises(KeyboardInterrupt):
         r.render(cb)
-    assert state["n"] < 40                                      # cancelled early
+    # 64 tiles give up to 32 progress events and one DONE: the cancel cut it short
+    assert state["n"] < 33
     r.render()                                                  # no frame left in flight
     assert r.stats()["frame_id"] == r.frame_id
 
