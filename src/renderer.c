@@ -92,6 +92,7 @@ struct isocast_renderer {
     uint32_t          next_group;   /* atomic */
     plan              plan;
     isocast__effects  fx;
+    double            layer_gap;    /* world distance that separates two layers */
 };
 
 /* ---------------------------------------------------------------- defaults --- */
@@ -373,8 +374,10 @@ static void shade_full(isocast_renderer *r, const isocast__trace_ctx *ctx, threa
         for (a = 0; a < 3; a++) acc[a] += (1.0 - acc_a) * alpha * c[a];
         acc_a += (1.0 - acc_a) * alpha;
         if (!r->plan.layers || layer + 1 >= r->frame.max_layers || acc_a >= 0.999) break;
-        /* continue just past this layer: 2 err clears the crossing found */
-        if (!isocast__ray_restart(ctx, ray, hit->t + 2.0 * hit->err + 1e-9 * (fabs(hit->t) + 1.0))) break;
+        /* Continue past this layer: 2 err clears the crossing found, and layers
+         * closer than 1e-4 voxel are one (rounding alone can put the restart
+         * point back on the near side of a crossing that sits on a cell face). */
+        if (!isocast__ray_restart(ctx, ray, hit->t + 2.0 * hit->err + r->layer_gap)) break;
         if (!trace_primary(r, ctx, slot, ray, entries, n, hit)) break;
     }
     if (fb->rgba) {
@@ -592,6 +595,11 @@ static isocast_status prepare_frame(isocast_renderer *r)
     r->background8[3] = 0;
     make_plan(s, &r->plan);
     make_effects(s, &r->fx);
+    {
+        const double *sp = r->index->volume->spacing;
+        double m = sp[0] < sp[1] ? sp[0] : sp[1];
+        r->layer_gap = 1e-4 * (m < sp[2] ? m : sp[2]);
+    }
     r->tile = s->tile ? (uint32_t)s->tile : (s->mode == ISOCAST_MODE_HYBRID ? 8u : 16u);
     r->tiles_x = ((uint32_t)s->width + r->tile - 1u) / r->tile;
     r->tiles_y = ((uint32_t)s->height + r->tile - 1u) / r->tile;
