@@ -381,12 +381,24 @@ static void set_view(isocast_renderer *r, const view *w)
     CHECK(isocast_renderer_set_int(r, ISOCAST_PARAM_CAMERA_PROJECTION, ISOCAST_PROJECTION_PERSPECTIVE));
 }
 
-static void camera_of(const view *w, uint32_t width, uint32_t height, isocast__camera *cam)
+/* The white box's copy of the renderer's camera, from the renderer's own
+ * settings (the doubles of the floats set; ortho height 1, unused).  Read back
+ * through the getters, not from our view struct: GCC 12.2 at -O2 was seen to
+ * drop the double -> float -> double round trip of make_view's vector when the
+ * SLP vectoriser pairs the components, which gave a camera 1/2 ulp away. */
+static void camera_of(isocast_renderer *r, uint32_t width, uint32_t height, isocast__camera *cam)
 {
-    double e[3] = {w->eye.x, w->eye.y, w->eye.z}, t[3] = {w->target.x, w->target.y, w->target.z};
-    double u[3] = {w->up.x, w->up.y, w->up.z};
-    /* the renderer's settings: doubles of the floats set, ortho height 1 (unused) */
-    CHECK(isocast__camera_setup(cam, ISOCAST_PROJECTION_PERSPECTIVE, e, t, u, (double)w->fovy, 1.0, width, height));
+    isocast_vec3f ev, tv, uv;
+    float fovy;
+    double e[3], t[3], u[3];
+    CHECK(isocast_renderer_get_vec3(r, ISOCAST_PARAM_CAMERA_EYE, &ev));
+    CHECK(isocast_renderer_get_vec3(r, ISOCAST_PARAM_CAMERA_TARGET, &tv));
+    CHECK(isocast_renderer_get_vec3(r, ISOCAST_PARAM_CAMERA_UP, &uv));
+    CHECK(isocast_renderer_get_float(r, ISOCAST_PARAM_CAMERA_FOVY, &fovy));
+    e[0] = ev.x; e[1] = ev.y; e[2] = ev.z;
+    t[0] = tv.x; t[1] = tv.y; t[2] = tv.z;
+    u[0] = uv.x; u[1] = uv.y; u[2] = uv.z;
+    CHECK(isocast__camera_setup(cam, ISOCAST_PROJECTION_PERSPECTIVE, e, t, u, (double)fovy, 1.0, width, height));
 }
 
 static void set_config(isocast_renderer *r, const config *c)
@@ -698,7 +710,7 @@ static void run_dataset(const options *o, dataset *ds, ds_result *dr)
     CHECK(isocast_renderer_set_int(r, ISOCAST_PARAM_NUM_THREADS, o->threads));
     CHECK(isocast_renderer_set_double(r, ISOCAST_PARAM_ISOVALUE, ds->iso));
     set_view(r, &w);
-    camera_of(&w, W, H, &cam);
+    camera_of(r, W, H, &cam);
 
     /* ---- time: warm-up pass, then interleaved repeats (default channels) */
     for (ci = 0; ci < NCONF; ci++) order[ci] = ci;
@@ -905,15 +917,16 @@ static void report_summary(const dataset *ds, const ds_result *dr, int nds)
     static const int lv_conf[3] = {1, 4, 6};   /* fast, balanced, exact in float */
     char b[8][32];
     out("\n## Summary: the three levels in float (the default precision)\n\n");
-    out("| dataset | level | ms/frame | vs exact | evals/ray | miss %% | false %% | >0.1 %% | median \\|dt\\| | p99 |"
-        " grazing miss %% | grazing p99 |\n");
+    out("| dataset | level | ms/frame median (min) | vs exact | evals/ray | miss %% | false %% | >0.1 %% | median \\|dt\\| |"
+        " p99 | grazing miss %% | grazing p99 |\n");
     out("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (k = 0; k < nds; k++)
         for (lv = 0; lv < 3; lv++) {
             const result *r = &dr[k].r[lv_conf[lv]];
             const result *ex = &dr[k].r[6];
-            out("| %s | %s | %.1f | %.2fx | %.2f | %s | %s | %s | %s | %s | %s | %s |\n", ds[k].name,
-                configs[lv_conf[lv]].level, r->ms_med, ex->ms_med > 0 ? r->ms_med / ex->ms_med : NAN, r->evals_per_ray,
+            out("| %s | %s | %.1f (%.1f) | %.2fx | %.2f | %s | %s | %s | %s | %s | %s | %s |\n", ds[k].name,
+                configs[lv_conf[lv]].level, r->ms_med, r->ms_min, ex->ms_med > 0 ? r->ms_med / ex->ms_med : NAN,
+                r->evals_per_ray,
                 fmt_pct(b[0], 32, r->miss_pct), fmt_pct(b[1], 32, r->false_pct), fmt_pct(b[2], 32, r->off_pct),
                 fmt_g(b[3], 32, r->dt_med), fmt_g(b[4], 32, r->dt_p99), fmt_pct(b[5], 32, r->g_miss_pct),
                 fmt_g(b[6], 32, r->g_p99));
@@ -921,7 +934,7 @@ static void report_summary(const dataset *ds, const ds_result *dr, int nds)
 }
 
 static void write_json(const char *path, const options *o, const dataset *ds, const ds_result *dr, int nds,
-                       const char *cpu, int argc, char **argv)
+                       const char *cpu, int argc, char **argv, double load0, double load1)
 {
     FILE *f = fopen(path, "w");
     int k, ci, m, i;
@@ -932,6 +945,10 @@ static void write_json(const char *path, const options *o, const dataset *ds, co
     for (i = 0; i < argc; i++) { if (i) fputs(", ", f); json_str(f, argv[i]); }
     fprintf(f, "],\n \"cpu\": ");
     json_str(f, cpu);
+    fprintf(f, ", \"load_average_start\": ");
+    json_num(f, load0);
+    fprintf(f, ", \"load_average_end\": ");
+    json_num(f, load1);
     fprintf(f, ", \"online_cpus\": %ld, \"threads\": %d, \"image\": %d, \"repeat\": %d, \"grazing\": %d,"
                " \"view\": [%g, %g], \"quick\": %d,\n \"datasets\": [\n",
             sysconf(_SC_NPROCESSORS_ONLN), o->threads, o->image, o->repeat, o->grazing, o->phi, o->theta, o->quick);
@@ -984,33 +1001,51 @@ static void write_json(const char *path, const options *o, const dataset *ds, co
     if (fclose(f) != 0) { fprintf(stderr, PROG ": cannot write %s\n", path); exit(1); }
 }
 
+/* Two panels, p99 |dt| (log) against ms per frame (log): primary rays and
+ * grazing rays; one point per level (float) and dataset, the fast level
+ * labelled with its miss rate on that ray set. */
 static void write_plot(const char *path, const dataset *ds, const ds_result *dr, int nds, const options *o)
 {
     static const int lv_conf[3] = {1, 4, 6};
-    char title[160];
-    plot *p;
-    int k, lv;
-    snprintf(title, sizeof title, "Accuracy vs time: fast / balanced / exact (float), %dx%d, %d threads", o->image,
-             o->image, o->threads);
-    p = plot_new(960, 600, title, "ms per frame (median)", "p99 |dt| in voxels (primary rays, vs exact double)", 1);
-    if (!p) { fprintf(stderr, PROG ": plot_new failed\n"); exit(1); }
-    plot_set_logx(p, 1);
-    for (k = 0; k < nds; k++) {
-        double xs[3], ys[3];
-        for (lv = 0; lv < 3; lv++) {
-            xs[lv] = dr[k].r[lv_conf[lv]].ms_med;
-            ys[lv] = dr[k].r[lv_conf[lv]].dt_p99;
-            if (!(ys[lv] > 0.0)) ys[lv] = 1e-12;   /* exact agreement: drawn at the floor */
-        }
-        if (plot_series(p, ds[k].name, plot_color(k), 3, xs, ys, PLOT_LINES_MARKERS) != 0) exit(1);
-        {
+    plot *pl[2];
+    int k, lv, panel;
+    for (panel = 0; panel < 2; panel++) {
+        char title[200];
+        snprintf(title, sizeof title, "%s rays: fast -> balanced -> exact (float), %dx%d, %d threads",
+                 panel ? "Grazing" : "Primary", o->image, o->image, o->threads);
+        pl[panel] = plot_new(960, 560, title, "ms per frame (median)", "p99 |dt|, voxels (vs exact double)", 1);
+        if (!pl[panel]) { fprintf(stderr, PROG ": plot_new failed\n"); exit(1); }
+        plot_set_logx(pl[panel], 1);
+        for (k = 0; k < nds; k++) {
+            double xs[3], ys[3], miss;
             char lab[64];
-            snprintf(lab, sizeof lab, "fast: miss %.2f%%", dr[k].r[1].miss_pct);
-            plot_label_point(p, xs[0], ys[0], lab);
+            for (lv = 0; lv < 3; lv++) {
+                const result *r = &dr[k].r[lv_conf[lv]];
+                xs[lv] = r->ms_med;
+                ys[lv] = panel ? r->g_p99 : r->dt_p99;
+                if (!(ys[lv] > 0.0)) ys[lv] = 1e-12;   /* exact agreement: drawn at the floor */
+            }
+            if (plot_series(pl[panel], ds[k].name, plot_color(k), 3, xs, ys, PLOT_LINES_MARKERS) != 0) exit(1);
+            miss = panel ? dr[k].r[1].g_miss_pct : dr[k].r[1].miss_pct;
+            if (miss == 0.0) snprintf(lab, sizeof lab, "miss 0%%");
+            else snprintf(lab, sizeof lab, "miss %.2g%%", miss);
+            plot_label_point(pl[panel], xs[0], ys[0], lab);
         }
     }
-    if (plot_write_png(p, path) != 0) { fprintf(stderr, PROG ": cannot write %s\n", path); exit(1); }
-    plot_free(p);
+    if (plot_write_png_stack(pl, 2, path) != 0) { fprintf(stderr, PROG ": cannot write %s\n", path); exit(1); }
+    plot_free(pl[0]);
+    plot_free(pl[1]);
+}
+
+/* The 1-minute load average (the machine's other work during the run). */
+static double load_average(void)
+{
+    FILE *f = fopen("/proc/loadavg", "r");
+    double l = NAN;
+    if (!f) return l;
+    if (fscanf(f, "%lf", &l) != 1) l = NAN;
+    fclose(f);
+    return l;
 }
 
 static void cpu_model(char *buf, size_t n)
@@ -1041,7 +1076,7 @@ int main(int argc, char **argv)
     ds_result *dr;
     int nds, k, rc, i;
     char cpu[160];
-    double t0;
+    double t0, load0, load1;
     rc = parse_options(argc, argv, &o);
     if (rc) return rc == 1 ? 0 : rc;
     if (o.markdown) {
@@ -1053,10 +1088,12 @@ int main(int argc, char **argv)
     if (nds == 0) { fprintf(stderr, PROG ": no dataset selected\n"); return 2; }
     dr = (ds_result *)xmalloc(sizeof *dr * (size_t)nds);
     t0 = isocast__now_ms();
+    load0 = load_average();
     for (k = 0; k < nds; k++) {
         fprintf(stderr, "%s: %s\n", ds[k].name, ds[k].desc);
         run_dataset(&o, &ds[k], &dr[k]);
     }
+    load1 = load_average();
     out("# isocast accuracy benchmark\n\n");
     out("- command:");
     for (i = 0; i < argc; i++) out(" %s", argv[i]);
@@ -1069,11 +1106,13 @@ int main(int argc, char **argv)
 #endif
     out("- time: median of %d frames per configuration after one warm-up pass, passes interleaved over the "
         "configurations; the range is min..max.  Reference: the exact level in double.\n", o.repeat);
-    out("- wall time of the whole run: %.0f s\n", (isocast__now_ms() - t0) / 1000.0);
+    out("- wall time of the whole run: %.0f s; 1-minute load average %.2f at the start, %.2f at the end (%ld CPUs:"
+        " above that, other processes shared the machine and the times are noisy)\n",
+        (isocast__now_ms() - t0) / 1000.0, load0, load1, sysconf(_SC_NPROCESSORS_ONLN));
     report_summary(ds, dr, nds);
     out("\n## Per dataset\n");
     for (k = 0; k < nds; k++) report_dataset(&ds[k], &dr[k], &o);
-    if (o.json) write_json(o.json, &o, ds, dr, nds, cpu, argc, argv);
+    if (o.json) write_json(o.json, &o, ds, dr, nds, cpu, argc, argv, load0, load1);
     if (o.plot) write_plot(o.plot, ds, dr, nds, &o);
     if (md_file && fclose(md_file) != 0) { fprintf(stderr, PROG ": cannot write %s\n", o.markdown); return 1; }
     for (k = 0; k < nds; k++) isocast_volume_release(ds[k].v);

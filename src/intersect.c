@@ -33,10 +33,17 @@ int isocast__intersect_cell(const double g[8], const double a[3], const double e
                             const isocast__solver *sv, isocast__cell_hit *hit)
 {
     if (sv->precision == ISOCAST_PRECISION_FLOAT) {
-        /* the isovalue is already subtracted in double: float only sees small numbers */
+        /* The isovalue is already subtracted in double.  Scaling by a power of
+         * two brings the largest corner near 1 without changing any sign or
+         * root: the float cubic's squares then neither underflow (|g| below
+         * ~1e-19) nor overflow (above ~1e18). */
         float gf[8], af[3], ef[3];
-        int i;
-        for (i = 0; i < 8; i++) gf[i] = (float)g[i];
+        double m = 0.0, scale;
+        int i, ex;
+        for (i = 0; i < 8; i++) if (fabs(g[i]) > m) m = fabs(g[i]);
+        (void)frexp(m, &ex);
+        scale = m > 0.0 ? ldexp(1.0, -ex) : 1.0;
+        for (i = 0; i < 8; i++) gf[i] = (float)(g[i] * scale);
         for (i = 0; i < 3; i++) { af[i] = (float)a[i]; ef[i] = (float)e[i]; }
         return solve_f(gf, af, ef, ref_inside, sv, hit);
     }
