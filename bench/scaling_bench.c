@@ -36,6 +36,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/utsname.h>
 #include <time.h>
 #include <unistd.h>
@@ -271,6 +272,8 @@ typedef struct meas {
     double med_total, med_phase1, med_sched, med_phase2, min_total, max_total;
     isocast_frame_stats st;      /* the median frame's statistics */
     isocast_thread_stats *ts;    /* the median frame's per-thread statistics (threads_max only) */
+    double cpu_ms, wall_ms;      /* process CPU time and wall time of the timed frames */
+    double cpu_util;             /* cpu_ms / (wall_ms x threads): the share of the threads' time on a CPU */
 } meas;
 
 static int cmp_double(const void *a, const void *b)
@@ -310,6 +313,13 @@ static void configure(isocast_renderer *r, const config *c, int threads, const v
     check(isocast_renderer_set_orbit(r, v->phi, v->theta, v->zoom), "isocast_renderer_set_orbit");
 }
 
+static double cpu_time_ms(void)
+{
+    struct rusage ru;
+    if (getrusage(RUSAGE_SELF, &ru) != 0) return NAN;
+    return (ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) * 1e3 + (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) * 1e-3;
+}
+
 static void frame(isocast_renderer *r, isocast_frame_stats *st)
 {
     check(isocast_renderer_render_sync(r, NULL, NULL), "isocast_renderer_render_sync");
@@ -322,7 +332,7 @@ static void measure(isocast_renderer *r, const view *v, const config *c, int thr
 {
     isocast_frame_stats st = ISOCAST_FRAME_STATS_INIT, *sts;
     isocast_thread_stats *tsf = NULL;
-    double sorted[MAX_REPEAT], med;
+    double sorted[MAX_REPEAT], med, cpu0, wall0;
     int i, j;
     m->n = repeat;
     m->threads = threads;
@@ -334,6 +344,8 @@ static void measure(isocast_renderer *r, const view *v, const config *c, int thr
     if (keep_threads) tsf = (isocast_thread_stats *)xcalloc((size_t)repeat * (size_t)threads, sizeof *tsf);
     configure(r, c, threads, v);
     frame(r, &st);                                   /* warm-up */
+    cpu0 = cpu_time_ms();
+    wall0 = now_ms();
     for (i = 0; i < repeat; i++) {
         frame(r, &sts[i]);
         if (sts[i].num_threads != (uint32_t)threads) {
@@ -350,6 +362,9 @@ static void measure(isocast_renderer *r, const view *v, const config *c, int thr
             check(isocast_renderer_get_thread_stats(r, (uint32_t)j, t), "isocast_renderer_get_thread_stats");
         }
     }
+    m->wall_ms = now_ms() - wall0;
+    m->cpu_ms = cpu_time_ms() - cpu0;
+    m->cpu_util = m->wall_ms > 0 ? m->cpu_ms / (m->wall_ms * threads) : NAN;
     m->med_total = median(m->total, repeat);
     m->med_phase1 = median(m->phase1, repeat);
     m->med_sched = median(m->sched, repeat);
@@ -568,6 +583,9 @@ static void json_meas(FILE *f, const meas *m, const char *indent)
     fputs(", \"samples_phase1_ms\": ", f); json_array(f, m->phase1, m->n);
     fprintf(f, ",\n%s \"samples_schedule_ms\": ", indent); json_array(f, m->sched, m->n);
     fputs(", \"samples_phase2_ms\": ", f); json_array(f, m->phase2, m->n);
+    fputs(", \"cpu_ms\": ", f); json_ms(f, m->cpu_ms);
+    fputs(", \"wall_ms\": ", f); json_ms(f, m->wall_ms);
+    fputs(", \"cpu_util\": ", f); json_num(f, m->cpu_util);
     fprintf(f, ",\n%s \"misses_pct\": ", indent); json_num(f, pct((double)m->st.misses, rays));
     fputs(", \"phase1_pct\": ", f); json_num(f, pct(m->med_phase1, m->med_total));
     fprintf(f, ",\n%s \"stats\": ", indent);
@@ -683,7 +701,7 @@ static int group_count(const results *R, int g)
 /* Mean over the views of a group: Table 10's frame rate and a few companions. */
 typedef struct gmean {
     int    views;
-    double fps, ms, phase1_ms, phase2_ms, misses_pct, steps, rays;
+    double fps, ms, phase1_ms, phase2_ms, misses_pct, steps, rays, cpu_util;
     double efficiency, speedup;  /* against the same scheduler's 1-thread fps */
 } gmean;
 
@@ -703,6 +721,7 @@ static void group_mean(const results *R, int img, int c, int t, int g, gmean *ou
         out->misses_pct += pct((double)m->st.misses, (double)m->st.rays_cast);
         out->steps += (double)m->st.traversal_steps;
         out->rays += (double)m->st.rays_cast;
+        out->cpu_util += m->cpu_util;
     }
     if (!out->views) {
         out->fps = out->ms = out->efficiency = out->speedup = NAN;
@@ -715,6 +734,7 @@ static void group_mean(const results *R, int img, int c, int t, int g, gmean *ou
     out->misses_pct /= out->views;
     out->steps /= out->views;
     out->rays /= out->views;
+    out->cpu_util /= out->views;
     if (t == 1) {
         out->efficiency = 1.0;
         out->speedup = 1.0;
@@ -968,6 +988,7 @@ int main(int argc, char **argv)
         for (q = 0; q < ngroups_present && q < 2; q++) head[nc++] = ms_h[groups_present[q]];
         head[nc++] = "Phase I %";
         head[nc++] = "misses %";
+        head[nc++] = "CPU %";
         out("## Frame rate and parallel efficiency, %dx%d (Table 10)\n\n", o.images[img], o.images[img]);
         tbl_init(&tb, nc, head);
         for (c = 0; c < NCFG; c++)
@@ -990,10 +1011,13 @@ int main(int argc, char **argv)
                 if (cfgs[c].mode == ISOCAST_MODE_HYBRID) tbl_num(&tb, col++, "%.1f", pct(gm.phase1_ms, gm.ms));
                 else tbl_set(&tb, col++, "-");
                 tbl_num(&tb, col++, "%.1f", gm.misses_pct);
+                tbl_num(&tb, col++, "%.0f", 100.0 * gm.cpu_util);
             }
         tbl_print(&tb);
     }
-    out("Phase I %% and misses %% (of the rays cast) are over the %s views.\n\n",
+    out("Phase I %%, misses %% (of the rays cast) and CPU %% are over the %s views. CPU %% = process CPU time / "
+        "(wall time x threads) over the timed frames: below 100%% the threads were waiting for a core (other "
+        "load on the machine) or idle at the frame's barriers.\n\n",
         group_names[groups_present[ngroups_present - 1]]);
 
     {
@@ -1180,6 +1204,7 @@ int main(int argc, char **argv)
                         fputs(", \"misses_pct\": ", jf); json_num(jf, gm.misses_pct);
                         fputs(", \"traversal_steps\": ", jf); json_num(jf, gm.steps);
                         fputs(", \"rays_cast\": ", jf); json_num(jf, gm.rays);
+                        fputs(", \"cpu_util\": ", jf); json_num(jf, gm.cpu_util);
                         fputc('}', jf);
                     }
                     fputs("],\n     \"views\": [", jf);

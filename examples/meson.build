@@ -20,3 +20,14 @@ test('render-json', isocast_render, suite: 'examples',
 test('render-help', isocast_render, args: ['--help'], suite: 'examples')
 test('render-bad-option', isocast_render, args: ['--no-such-option'], suite: 'examples',
   should_fail: true)
+
+# The scene API on a CT-like head phantom (bench/phantom.c) and on the
+# turbulence: the images of the README's "Effects" section (docs/images/),
+# rendered here at a small size (the optional second argument).
+isocast_ct_scene = executable('isocast-ct-scene', 'ct_scene.c', files('../bench/phantom.c'),
+  include_directories: include_directories('../bench'),
+  dependencies: [isocast_dep, threads_dep, m_dep])
+isocast_sim_scene = executable('isocast-sim-scene', 'sim_scene.c',
+  dependencies: [isocast_dep, m_dep])
+test('ct-scene', isocast_ct_scene, args: [out / 'test-ct-scene.png', '96'], suite: 'examples')
+test('sim-scene', isocast_sim_scene, args: [out / 'test-sim-scene.png', '96'], suite: 'examples')
