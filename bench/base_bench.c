@@ -32,7 +32,7 @@
 #define PROG "isocast-bench-base"
 
 typedef struct options {
-    const char *prepare, *data, *label;
+    const char *prepare, *data, *label, *only, *mode;
     int size, image, threads, frames;
     unsigned long long seed;
 } options;
@@ -49,7 +49,9 @@ static void usage(FILE *f)
         "  --image N       square image edge (default 1024)\n"
         "  --threads N     render threads (default 2)\n"
         "  --frames N      timed frames per dataset and mode after one warm-up (default 3)\n"
-        "  --label L       label of the sample lines (default: run)\n");
+        "  --label L       label of the sample lines (default: run)\n"
+        "  --only DATASET  ct or turbulence (default both)\n"
+        "  --mode MODE     standard or hybrid (default both)\n");
 }
 
 static void check(isocast_status st, const char *what)
@@ -78,6 +80,8 @@ static int parse_options(int argc, char **argv, options *o)
         if (!strcmp(a, "--prepare")) o->prepare = v;
         else if (!strcmp(a, "--data")) o->data = v;
         else if (!strcmp(a, "--label")) o->label = v;
+        else if (!strcmp(a, "--only")) o->only = v;
+        else if (!strcmp(a, "--mode")) o->mode = v;
         else if (!strcmp(a, "--seed")) o->seed = strtoull(v, &end, 10);
         else if (!strcmp(a, "--size")) o->size = (int)strtol(v, &end, 10);
         else if (!strcmp(a, "--image")) o->image = (int)strtol(v, &end, 10);
@@ -87,7 +91,8 @@ static int parse_options(int argc, char **argv, options *o)
         if (end && (*end || end == v)) { fprintf(stderr, PROG ": %s: bad number '%s'\n", a, v); return -1; }
     }
     if (o->size < 8 || o->size > 1024 || o->image < 8 || o->image > 16384 || o->threads < 0 || o->threads > 256 ||
-        o->frames < 1 || o->frames > 100) {
+        o->frames < 1 || o->frames > 100 || (o->only && strcmp(o->only, "ct") && strcmp(o->only, "turbulence")) ||
+        (o->mode && strcmp(o->mode, "standard") && strcmp(o->mode, "hybrid"))) {
         fprintf(stderr, PROG ": value out of range (see --help)\n");
         return -1;
     }
@@ -218,6 +223,7 @@ int main(int argc, char **argv)
         isocast_volume *v;
         isocast_index *x = NULL;
         isocast_renderer *r = NULL;
+        if (o.only && strcmp(o.only, name) != 0) continue;
         if (o.data) v = load(&o, name, ds == 0 ? ISOCAST_SCALAR_U16 : ISOCAST_SCALAR_U8);
         else if (ds == 0) check(phantom_volume(&v, (uint32_t)o.size, o.seed), "phantom_volume");
         else v = make_turbulence(&o);
@@ -235,6 +241,7 @@ int main(int argc, char **argv)
             const char *mode = m == 0 ? "standard" : "hybrid";
             isocast_frame_stats st = ISOCAST_FRAME_STATS_INIT;
             uint64_t h = 0xCBF29CE484222325ull;
+            if (o.mode && strcmp(o.mode, mode) != 0) continue;
             check(isocast_renderer_set_int(r, ISOCAST_PARAM_RENDER_MODE,
                                            m == 0 ? ISOCAST_MODE_STANDARD : ISOCAST_MODE_HYBRID), "set RENDER_MODE");
             for (i = 0; i <= o.frames; i++) {                 /* frame 0: the warm-up */

@@ -13,14 +13,19 @@
 # frame time and of the process's CPU time per frame.
 # The current library is the one in build/ (rebuilt first with ninja).
 #
+# With --instructions it also counts the instructions of one frame of each
+# dataset x mode with both libraries (valgrind --tool=cachegrind, 1 thread:
+# the frame count 2 minus the frame count 1), which a shared machine's load
+# does not disturb (about 6 minutes more).
+#
 # Usage: bench/compare_base.sh [--rounds R] [--frames F] [--size N] [--image N]
-#                              [--threads T] [--base REV] [--keep]
+#                              [--threads T] [--base REV] [--instructions] [--keep]
 # The report (markdown) goes to stdout, progress to stderr; e.g.
 #   bench/compare_base.sh > docs/bench/effects_base.md
 # Needs git, meson, ninja and a C compiler; no network.
 set -eu
 
-rounds=6 frames=3 size=256 image=1024 threads=2 base_rev= keep=0
+rounds=6 frames=3 size=256 image=1024 threads=2 base_rev= keep=0 instr=0
 while [ $# -gt 0 ]; do
     case $1 in
         --rounds) rounds=$2; shift 2 ;;
@@ -30,7 +35,8 @@ while [ $# -gt 0 ]; do
         --threads) threads=$2; shift 2 ;;
         --base) base_rev=$2; shift 2 ;;
         --keep) keep=1; shift ;;
-        -h|--help) sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+        --instructions) instr=1; shift ;;
+        -h|--help) sed -n '2,25p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
         *) echo "compare_base.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
     esac
 done
@@ -101,6 +107,28 @@ while [ "$r" -le "$rounds" ]; do
     r=$((r + 1))
 done
 load_after=$(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || echo "?")
+
+# instructions per frame: (2 timed frames) - (1 timed frame), under cachegrind
+icount() {   # dir dataset mode frames
+    LD_LIBRARY_PATH=$1 valgrind --tool=cachegrind --cache-sim=no --cachegrind-out-file=/dev/null \
+        "$bin" --data "$tmp/data" --size "$size" --image "$image" --threads 1 --only "$2" --mode "$3" \
+        --frames "$4" --label count 2>&1 >/dev/null | awk '/I *refs:/ { gsub(",", "", $NF); print $NF }'
+}
+if [ "$instr" = 1 ]; then
+    command -v valgrind >/dev/null 2>&1 || { say "--instructions needs valgrind"; exit 1; }
+    : >"$tmp/instr.tsv"
+    for ds in ct turbulence; do
+        for mode in standard hybrid; do
+            for lib in old new; do
+                if [ "$lib" = old ]; then d=$old_dir; else d=$new_dir; fi
+                say "counting instructions: $lib $ds $mode ..."
+                a=$(icount "$d" "$ds" "$mode" 1)
+                b=$(icount "$d" "$ds" "$mode" 2)
+                echo "$lib	$ds	$mode	$((b - a))" >>"$tmp/instr.tsv"
+            done
+        done
+    done
+fi
 
 # ---- the report -----------------------------------------------------------------
 cpu=$(awk -F': *' '/^model name/ { print $2; exit }' /proc/cpuinfo 2>/dev/null || echo unknown)
@@ -179,3 +207,22 @@ wall time **$met**, CPU time **$met_cpu**.  On a shared machine the CPU time (wh
 time a frame waits for a CPU) is the steadier of the two.  "same pixels": the colour and depth of the
 last frame hash to the same value with both libraries.
 EOF
+if [ "$instr" = 1 ]; then
+    cat <<EOF
+
+## Instructions per frame (valgrind --tool=cachegrind, 1 thread)
+
+Counted with each library: (warm-up + 2 frames) minus (warm-up + 1 frame), so setup and the index build
+cancel; the load of a shared machine does not change these counts.
+
+| dataset    | mode     | old instructions | new instructions | new/old |
+| ---------- | -------- | ---------------: | ---------------: | ------: |
+EOF
+    for ds in ct turbulence; do
+        for mode in standard hybrid; do
+            awk -F'\t' -v d="$ds" -v m="$mode" '$2 == d && $3 == m { v[$1] = $4 }
+                END { printf "| %-10s | %-8s | %16.0f | %16.0f | %7.4f |\n", d, m, v["old"], v["new"], v["new"] / v["old"] }' \
+                "$tmp/instr.tsv"
+        done
+    done
+fi
