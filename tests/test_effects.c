@@ -340,9 +340,12 @@ static void effects_keep_hybrid_exact(void **state)
     (void)state;
     assert_ok(isocast_index_build(&x, v, NULL));
     for (m = 0; m < 2; m++) {
-        isocast_index *xi = isocast_index_retain(x);
-        r[m] = open_scene(v, &xi, m ? ISOCAST_MODE_HYBRID : ISOCAST_MODE_STANDARD);
-        isocast_index_release(xi);
+        /* both renderers share the one index */
+        assert_ok(isocast_renderer_create(&r[m], x));
+        assert_ok(isocast_renderer_set_int(r[m], ISOCAST_PARAM_IMAGE_WIDTH, W));
+        assert_ok(isocast_renderer_set_int(r[m], ISOCAST_PARAM_IMAGE_HEIGHT, H));
+        assert_ok(isocast_renderer_set_int(r[m], ISOCAST_PARAM_NUM_THREADS, 2));
+        assert_ok(isocast_renderer_set_int(r[m], ISOCAST_PARAM_RENDER_MODE, m ? ISOCAST_MODE_HYBRID : ISOCAST_MODE_STANDARD));
         assert_ok(isocast_renderer_set_isosurfaces(r[m], s, 3, sizeof s[0]));
         assert_ok(isocast_renderer_set_lights(r[m], l, 2, sizeof l[0]));
         assert_ok(isocast_renderer_set_clip_planes(r[m], plane, 1));
