@@ -20,20 +20,22 @@
  * 2 bad usage. */
 #include <isocast/isocast.h>
 
+#include "benchutil.h"
+
 #include "phantom.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/utsname.h>
 #include <time.h>
 #include <unistd.h>
 
 #define PROG "isocast-bench-effects"
 #define EXIT_USAGE 2
 #define MAX_REPEAT 100
+
+const char bench_prog[] = PROG;
 
 /* Targets of the issue ("effects on demand"). */
 #define TARGET_SHADOW 1.6   /* one shadow-casting light, x base */
@@ -99,35 +101,11 @@ static void usage(FILE *f)
         "  -h, --help          this text\n");
 }
 
-#if defined(__GNUC__)
-static int usage_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-#endif
-static int usage_error(const char *fmt, ...)
-{
-    va_list ap;
-    fprintf(stderr, PROG ": ");
-    va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
-    va_end(ap);
-    fprintf(stderr, "\n(see " PROG " --help)\n");
-    return -1;
-}
-
-static int parse_int(const char *opt, const char *a, long lo, long hi, int *out)
-{
-    char *end;
-    long v = strtol(a, &end, 10);
-    if (end == a || *end || v < lo || v > hi)
-        return usage_error("%s: '%s' is not an integer in %ld..%ld", opt, a, lo, hi);
-    *out = (int)v;
-    return 0;
-}
-
 /* Calls fn for each comma-separated word of list; stops at the first failure. */
 static int each_word(const char *opt, const char *list, int (*fn)(const char *word, void *ctx), void *ctx)
 {
     char buf[512], *w, *save = NULL;
-    if (strlen(list) >= sizeof buf) return usage_error("%s: list too long", opt);
+    if (strlen(list) >= sizeof buf) return bench_usage_error("%s: list too long", opt);
     strcpy(buf, list);
     for (w = strtok_r(buf, ",", &save); w; w = strtok_r(NULL, ",", &save))
         if (fn(w, ctx)) return -1;
@@ -139,7 +117,7 @@ static int add_dataset(const char *w, void *ctx)
     int *ds = (int *)ctx;
     if (!strcmp(w, "ct")) *ds |= DS_CT;
     else if (!strcmp(w, "turbulence")) *ds |= DS_TURB;
-    else return usage_error("--datasets: unknown dataset '%s' (ct|turbulence)", w);
+    else return bench_usage_error("--datasets: unknown dataset '%s' (ct|turbulence)", w);
     return 0;
 }
 
@@ -148,7 +126,7 @@ static int add_scene(const char *w, void *ctx)
     int *sc = (int *)ctx, i;
     for (i = 0; i < NUM_SCENES; i++)
         if (!strcmp(w, scene_defs[i].name)) { sc[i] = 1; return 0; }
-    return usage_error("--scenes: unknown scene '%s'", w);
+    return bench_usage_error("--scenes: unknown scene '%s'", w);
 }
 
 /* Returns 0, 1 for --help, or -1 for a usage error. */
@@ -169,36 +147,36 @@ static int parse_options(int argc, char **argv, options *o)
         char name[32];
         size_t len;
         if (!strcmp(arg, "-h") || !strcmp(arg, "--help")) return 1;
-        if (strncmp(arg, "--", 2) != 0) return usage_error("unexpected argument '%s'", arg);
+        if (strncmp(arg, "--", 2) != 0) return bench_usage_error("unexpected argument '%s'", arg);
         eq = strchr(arg, '=');
         len = eq ? (size_t)(eq - arg) : strlen(arg);
-        if (len >= sizeof name) return usage_error("unknown option '%s'", arg);
+        if (len >= sizeof name) return bench_usage_error("unknown option '%s'", arg);
         memcpy(name, arg, len);
         name[len] = '\0';
         for (kn = known; *kn && strcmp(*kn, name) != 0; kn++) {}
-        if (!*kn) return usage_error("unknown option '%s'", name);
+        if (!*kn) return bench_usage_error("unknown option '%s'", name);
         if (eq) val = eq + 1;
         else if (i + 1 < argc) val = argv[++i];
-        else return usage_error("%s needs a value", name);
+        else return bench_usage_error("%s needs a value", name);
         if (!strcmp(name, "--datasets")) {
             o->datasets = 0;
             if (each_word(name, val, add_dataset, &o->datasets)) return -1;
         } else if (!strcmp(name, "--size")) {
-            if (parse_int(name, val, 8, 1024, &o->size)) return -1;
+            if (bench_parse_int(name, val, 8, 1024, &o->size)) return -1;
         } else if (!strcmp(name, "--seed")) {
             char *end;
             o->seed = strtoull(val, &end, 10);
-            if (end == val || *end || *val == '-') return usage_error("--seed: '%s' is not an unsigned integer", val);
+            if (end == val || *end || *val == '-') return bench_usage_error("--seed: '%s' is not an unsigned integer", val);
         } else if (!strcmp(name, "--image")) {
-            if (parse_int(name, val, 8, 16384, &o->image)) return -1;
+            if (bench_parse_int(name, val, 8, 16384, &o->image)) return -1;
         } else if (!strcmp(name, "--threads")) {
-            if (parse_int(name, val, 0, 256, &o->threads)) return -1;
+            if (bench_parse_int(name, val, 0, 256, &o->threads)) return -1;
         } else if (!strcmp(name, "--mode")) {
             if (!strcmp(val, "hybrid")) o->mode = ISOCAST_MODE_HYBRID;
             else if (!strcmp(val, "standard")) o->mode = ISOCAST_MODE_STANDARD;
-            else return usage_error("--mode: hybrid or standard");
+            else return bench_usage_error("--mode: hybrid or standard");
         } else if (!strcmp(name, "--repeat")) {
-            if (parse_int(name, val, 1, MAX_REPEAT, &o->repeat)) return -1;
+            if (bench_parse_int(name, val, 1, MAX_REPEAT, &o->repeat)) return -1;
         } else if (!strcmp(name, "--scenes")) {
             have_scenes = 1;
             if (each_word(name, val, add_scene, o->scenes)) return -1;
@@ -216,19 +194,6 @@ static int parse_options(int argc, char **argv, options *o)
 }
 
 /* ==== Library calls =========================================================== */
-static void check(isocast_status st, const char *what)
-{
-    if (st == ISOCAST_OK) return;
-    fprintf(stderr, PROG ": %s failed: %s: %s\n", what, isocast_status_name(st), isocast_last_error_message());
-    exit(1);
-}
-
-static double now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
 
 static isocast_vec3f v3(float x, float y, float z)
 {
@@ -258,7 +223,7 @@ typedef struct dataset {
 
 static void load_dataset(dataset *d, int which, const options *o)
 {
-    double t0 = now_ms();
+    double t0 = bench_now_ms();
     memset(d, 0, sizeof *d);
     d->vi.size = sizeof d->vi;
     d->xi.size = sizeof d->xi;
@@ -266,7 +231,7 @@ static void load_dataset(dataset *d, int which, const options *o)
         d->name = "ct";
         d->title = "CT-like head phantom (uint16)";
         fprintf(stderr, PROG ": building the head phantom %d^3 ...\n", o->size);
-        check(phantom_volume(&d->vol, (uint32_t)o->size, o->seed), "phantom_volume");
+        bench_check(phantom_volume(&d->vol, (uint32_t)o->size, o->seed), "phantom_volume");
         d->iso = d->iso_outer = PHANTOM_ISO_SKIN;
         d->iso_inner = PHANTOM_ISO_BONE;
         d->phi = 72.0f; d->theta = -110.0f; d->zoom = 1.3f;
@@ -278,19 +243,19 @@ static void load_dataset(dataset *d, int which, const options *o)
         gd.generator = ISOCAST_GEN_TURBULENCE;
         gd.dims[0] = gd.dims[1] = gd.dims[2] = (uint32_t)o->size;
         gd.seed = o->seed;
-        check(isocast_volume_generate(&d->vol, &gd), "isocast_volume_generate");
+        bench_check(isocast_volume_generate(&d->vol, &gd), "isocast_volume_generate");
         d->phi = 60.0f; d->theta = 30.0f; d->zoom = 1.0f;
     }
-    d->gen_ms = now_ms() - t0;
-    check(isocast_volume_get_info(d->vol, &d->vi), "isocast_volume_get_info");
+    d->gen_ms = bench_now_ms() - t0;
+    bench_check(isocast_volume_get_info(d->vol, &d->vi), "isocast_volume_get_info");
     if (which == DS_TURB) {
         /* default isovalue; two isovalues a quarter of the range either side of it */
         d->iso = d->vi.suggested_isovalue;
         d->iso_outer = d->iso - 0.2 * (d->vi.value_max - d->vi.value_min);
         d->iso_inner = d->iso + 0.2 * (d->vi.value_max - d->vi.value_min);
     }
-    check(isocast_index_build(&d->idx, d->vol, NULL), "isocast_index_build");
-    check(isocast_index_get_info(d->idx, &d->xi), "isocast_index_get_info");
+    bench_check(isocast_index_build(&d->idx, d->vol, NULL), "isocast_index_build");
+    bench_check(isocast_index_get_info(d->idx, &d->xi), "isocast_index_get_info");
 }
 
 /* ==== Scene setup ============================================================== */
@@ -325,7 +290,7 @@ static void set_translucent(isocast_renderer *r, const dataset *d)
     s[1].value = d->iso_inner;
     s[1].color = v3(0.95f, 0.93f, 0.86f);
     s[1].opacity = 1.0f;
-    check(isocast_renderer_set_isosurfaces(r, s, 2, sizeof s[0]), "isocast_renderer_set_isosurfaces");
+    bench_check(isocast_renderer_set_isosurfaces(r, s, 2, sizeof s[0]), "isocast_renderer_set_isosurfaces");
 }
 
 /* A plane through the volume's centre, tilted toward the camera, keeping the
@@ -341,7 +306,7 @@ static void set_clip(isocast_renderer *r, const dataset *d)
     plane[3] = -(n.x * c[0] + n.y * c[1] + n.z * c[2]);
     /* the phantom: 15% of the volume higher, through the top of the skull */
     if (!strcmp(d->name, "ct")) plane[3] += 0.15f * (float)d->vi.dims[2] * d->vi.spacing.z;
-    check(isocast_renderer_set_clip_planes(r, plane, 1), "isocast_renderer_set_clip_planes");
+    bench_check(isocast_renderer_set_clip_planes(r, plane, 1), "isocast_renderer_set_clip_planes");
 }
 
 /* Depth cueing over the volume's depth as seen from the eye. */
@@ -350,8 +315,8 @@ static void set_fog(isocast_renderer *r, const dataset *d)
     isocast_vec3f eye, target;
     double dist, rad = 0.0;
     int a;
-    check(isocast_renderer_get_vec3(r, ISOCAST_PARAM_CAMERA_EYE, &eye), "get CAMERA_EYE");
-    check(isocast_renderer_get_vec3(r, ISOCAST_PARAM_CAMERA_TARGET, &target), "get CAMERA_TARGET");
+    bench_check(isocast_renderer_get_vec3(r, ISOCAST_PARAM_CAMERA_EYE, &eye), "get CAMERA_EYE");
+    bench_check(isocast_renderer_get_vec3(r, ISOCAST_PARAM_CAMERA_TARGET, &target), "get CAMERA_TARGET");
     dist = sqrt((double)(eye.x - target.x) * (eye.x - target.x) + (double)(eye.y - target.y) * (eye.y - target.y) +
                 (double)(eye.z - target.z) * (eye.z - target.z));
     for (a = 0; a < 3; a++) {
@@ -360,14 +325,14 @@ static void set_fog(isocast_renderer *r, const dataset *d)
         rad += e * e;
     }
     rad = sqrt(rad);
-    check(isocast_renderer_set_float(r, ISOCAST_PARAM_FOG_START, (float)(dist - rad)), "set FOG_START");
-    check(isocast_renderer_set_float(r, ISOCAST_PARAM_FOG_END, (float)(dist + rad)), "set FOG_END");
-    check(isocast_renderer_set_vec3(r, ISOCAST_PARAM_FOG_COLOR, v3(0.55f, 0.6f, 0.7f)), "set FOG_COLOR");
+    bench_check(isocast_renderer_set_float(r, ISOCAST_PARAM_FOG_START, (float)(dist - rad)), "set FOG_START");
+    bench_check(isocast_renderer_set_float(r, ISOCAST_PARAM_FOG_END, (float)(dist + rad)), "set FOG_END");
+    bench_check(isocast_renderer_set_vec3(r, ISOCAST_PARAM_FOG_COLOR, v3(0.55f, 0.6f, 0.7f)), "set FOG_COLOR");
 }
 
 static void set_lights(isocast_renderer *r, const isocast_light *l, uint32_t n)
 {
-    check(isocast_renderer_set_lights(r, l, n, sizeof *l), "isocast_renderer_set_lights");
+    bench_check(isocast_renderer_set_lights(r, l, n, sizeof *l), "isocast_renderer_set_lights");
 }
 
 /* One renderer with the settings of scene sc (everything else at its default). */
@@ -375,26 +340,26 @@ static isocast_renderer *make_scene(const dataset *d, int sc, const options *o)
 {
     isocast_renderer *r = NULL;
     isocast_light l[2];
-    check(isocast_renderer_create(&r, d->idx), "isocast_renderer_create");
-    check(isocast_renderer_set_int(r, ISOCAST_PARAM_IMAGE_WIDTH, o->image), "set IMAGE_WIDTH");
-    check(isocast_renderer_set_int(r, ISOCAST_PARAM_IMAGE_HEIGHT, o->image), "set IMAGE_HEIGHT");
-    check(isocast_renderer_set_int(r, ISOCAST_PARAM_NUM_THREADS, o->threads), "set NUM_THREADS");
-    check(isocast_renderer_set_int(r, ISOCAST_PARAM_RENDER_MODE, o->mode), "set RENDER_MODE");
-    check(isocast_renderer_set_double(r, ISOCAST_PARAM_ISOVALUE, d->iso), "set ISOVALUE");
-    check(isocast_renderer_set_orbit(r, d->phi, d->theta, d->zoom), "isocast_renderer_set_orbit");
+    bench_check(isocast_renderer_create(&r, d->idx), "isocast_renderer_create");
+    bench_check(isocast_renderer_set_int(r, ISOCAST_PARAM_IMAGE_WIDTH, o->image), "set IMAGE_WIDTH");
+    bench_check(isocast_renderer_set_int(r, ISOCAST_PARAM_IMAGE_HEIGHT, o->image), "set IMAGE_HEIGHT");
+    bench_check(isocast_renderer_set_int(r, ISOCAST_PARAM_NUM_THREADS, o->threads), "set NUM_THREADS");
+    bench_check(isocast_renderer_set_int(r, ISOCAST_PARAM_RENDER_MODE, o->mode), "set RENDER_MODE");
+    bench_check(isocast_renderer_set_double(r, ISOCAST_PARAM_ISOVALUE, d->iso), "set ISOVALUE");
+    bench_check(isocast_renderer_set_orbit(r, d->phi, d->theta, d->zoom), "isocast_renderer_set_orbit");
     switch (sc) {
     case SC_BASE:
         break;
     case SC_DEPTH:
-        check(isocast_renderer_set_int(r, ISOCAST_PARAM_CHANNELS, ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_DEPTH)),
+        bench_check(isocast_renderer_set_int(r, ISOCAST_PARAM_CHANNELS, ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_DEPTH)),
               "set CHANNELS");
         break;
     case SC_MASK:
-        check(isocast_renderer_set_int(r, ISOCAST_PARAM_CHANNELS, ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_HIT_MASK)),
+        bench_check(isocast_renderer_set_int(r, ISOCAST_PARAM_CHANNELS, ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_HIT_MASK)),
               "set CHANNELS");
         break;
     case SC_SPECULAR:
-        check(isocast_renderer_set_float(r, ISOCAST_PARAM_SPECULAR, 0.5f), "set SPECULAR");
+        bench_check(isocast_renderer_set_float(r, ISOCAST_PARAM_SPECULAR, 0.5f), "set SPECULAR");
         break;
     case SC_LIGHTS2:
         l[0] = headlight(0.6f);
@@ -408,7 +373,7 @@ static isocast_renderer *make_scene(const dataset *d, int sc, const options *o)
     case SC_SHADOW_SPEC:
         l[0] = key_light(1);
         set_lights(r, l, 1);
-        check(isocast_renderer_set_float(r, ISOCAST_PARAM_SPECULAR, 0.5f), "set SPECULAR");
+        bench_check(isocast_renderer_set_float(r, ISOCAST_PARAM_SPECULAR, 0.5f), "set SPECULAR");
         break;
     case SC_TRANSLUCENT:
         set_translucent(r, d);
@@ -420,27 +385,27 @@ static isocast_renderer *make_scene(const dataset *d, int sc, const options *o)
         break;
     case SC_CLIP:
         set_clip(r, d);
-        check(isocast_renderer_set_int(r, ISOCAST_PARAM_CLIP_CAP, 1), "set CLIP_CAP");
+        bench_check(isocast_renderer_set_int(r, ISOCAST_PARAM_CLIP_CAP, 1), "set CLIP_CAP");
         break;
     case SC_FOG:
         set_fog(r, d);
         break;
     case SC_AO8:
     case SC_AO32:
-        check(isocast_renderer_set_int(r, ISOCAST_PARAM_AO_SAMPLES, sc == SC_AO8 ? 8 : 32), "set AO_SAMPLES");
+        bench_check(isocast_renderer_set_int(r, ISOCAST_PARAM_AO_SAMPLES, sc == SC_AO8 ? 8 : 32), "set AO_SAMPLES");
         break;
     case SC_ALL:
         set_translucent(r, d);
         l[0] = headlight(0.3f);
         l[1] = key_light(1);
         set_lights(r, l, 2);
-        check(isocast_renderer_set_float(r, ISOCAST_PARAM_SPECULAR, 0.5f), "set SPECULAR");
+        bench_check(isocast_renderer_set_float(r, ISOCAST_PARAM_SPECULAR, 0.5f), "set SPECULAR");
         set_clip(r, d);
         set_fog(r, d);
-        check(isocast_renderer_set_int(r, ISOCAST_PARAM_AO_SAMPLES, 8), "set AO_SAMPLES");
-        check(isocast_renderer_set_int(r, ISOCAST_PARAM_BACKGROUND_GRADIENT, 1), "set BACKGROUND_GRADIENT");
-        check(isocast_renderer_set_vec3(r, ISOCAST_PARAM_BACKGROUND_COLOR, v3(0.2f, 0.22f, 0.3f)), "set BACKGROUND_COLOR");
-        check(isocast_renderer_set_vec3(r, ISOCAST_PARAM_BACKGROUND_BOTTOM, v3(0.02f, 0.02f, 0.04f)),
+        bench_check(isocast_renderer_set_int(r, ISOCAST_PARAM_AO_SAMPLES, 8), "set AO_SAMPLES");
+        bench_check(isocast_renderer_set_int(r, ISOCAST_PARAM_BACKGROUND_GRADIENT, 1), "set BACKGROUND_GRADIENT");
+        bench_check(isocast_renderer_set_vec3(r, ISOCAST_PARAM_BACKGROUND_COLOR, v3(0.2f, 0.22f, 0.3f)), "set BACKGROUND_COLOR");
+        bench_check(isocast_renderer_set_vec3(r, ISOCAST_PARAM_BACKGROUND_BOTTOM, v3(0.02f, 0.02f, 0.04f)),
               "set BACKGROUND_BOTTOM");
         break;
     }
@@ -485,20 +450,6 @@ typedef struct result {
     isocast_frame_stats st;      /* the last frame's */
 } result;
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
-static double median(const double *v, int n)
-{
-    double s[MAX_REPEAT];
-    memcpy(s, v, (size_t)n * sizeof *s);
-    qsort(s, (size_t)n, sizeof *s, cmp_double);
-    return 0.5 * (s[(n - 1) / 2] + s[n / 2]);
-}
-
 /* CPU time of the whole process (every thread), ms: unlike the wall time it
  * leaves out the time a frame waits for a CPU on a shared machine. */
 static double cpu_now_ms(void)
@@ -512,10 +463,10 @@ static double cpu_now_ms(void)
 static double frame(isocast_renderer *r, isocast_frame_stats *st)
 {
     double c0 = cpu_now_ms();
-    check(isocast_renderer_render_sync(r, NULL, NULL), "isocast_renderer_render_sync");
+    bench_check(isocast_renderer_render_sync(r, NULL, NULL), "isocast_renderer_render_sync");
     c0 = cpu_now_ms() - c0;
     st->size = sizeof *st;
-    check(isocast_renderer_get_stats(r, st), "isocast_renderer_get_stats");
+    bench_check(isocast_renderer_get_stats(r, st), "isocast_renderer_get_stats");
     return c0;
 }
 
@@ -530,7 +481,7 @@ static int measure_dataset(const dataset *d, const options *o, result *res)
         res[n].scene = i;
         rs[n] = make_scene(d, i, o);
         res[n].plan.size = sizeof res[n].plan;
-        check(isocast_renderer_get_plan(rs[n], &res[n].plan), "isocast_renderer_get_plan");
+        bench_check(isocast_renderer_get_plan(rs[n], &res[n].plan), "isocast_renderer_get_plan");
         n++;
     }
     for (round = 0; round <= o->repeat; round++) {
@@ -547,8 +498,8 @@ static int measure_dataset(const dataset *d, const options *o, result *res)
     }
     for (i = 0; i < n; i++) {
         int k;
-        res[i].med = median(res[i].ms, o->repeat);
-        res[i].cpu_med = median(res[i].cpu, o->repeat);
+        res[i].med = bench_median(res[i].ms, o->repeat);
+        res[i].cpu_med = bench_median(res[i].cpu, o->repeat);
         res[i].min = res[i].max = res[i].ms[0];
         for (k = 1; k < o->repeat; k++) {
             res[i].min = fmin(res[i].min, res[i].ms[k]);
@@ -570,117 +521,12 @@ static const result *find(const result *res, int n, int scene)
 }
 
 /* ==== Report: stdout + the markdown file ========================================= */
-static FILE *md_fp;
-
-#if defined(__GNUC__)
-static void out(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-#endif
-static void out(const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    vfprintf(stdout, fmt, ap);
-    va_end(ap);
-    if (md_fp) {
-        va_start(ap, fmt);
-        vfprintf(md_fp, fmt, ap);
-        va_end(ap);
-    }
-}
 
 /* An aligned markdown table: header names starting with '<' are left-aligned
  * text columns, the others right-aligned numbers. */
 #define CELL 112
-#define MAX_COLS 12
-#define MAX_ROWS (2 * NUM_SCENES + 4)
-typedef struct table {
-    int ncols, nrows;
-    const char *head[MAX_COLS];
-    char cells[MAX_ROWS][MAX_COLS][CELL];
-} table;
-
-static void tbl_init(table *t, int ncols, const char *const *head)
-{
-    int i;
-    memset(t, 0, sizeof *t);
-    t->ncols = ncols;
-    for (i = 0; i < ncols; i++) t->head[i] = head[i];
-}
-
-static void tbl_row(table *t)
-{
-    if (t->nrows < MAX_ROWS) t->nrows++;
-}
-
-#if defined(__GNUC__)
-static void tbl_set(table *t, int col, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-#endif
-static void tbl_set(table *t, int col, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(t->cells[t->nrows - 1][col], CELL, fmt, ap);
-    va_end(ap);
-}
-
-static void tbl_print(const table *t)
-{
-    int w[MAX_COLS], c, r, i;
-    for (c = 0; c < t->ncols; c++) {
-        const char *h = t->head[c] + (t->head[c][0] == '<');
-        w[c] = (int)strlen(h) > 3 ? (int)strlen(h) : 3;
-        for (r = 0; r < t->nrows; r++)
-            if ((int)strlen(t->cells[r][c]) > w[c]) w[c] = (int)strlen(t->cells[r][c]);
-    }
-    out("|");
-    for (c = 0; c < t->ncols; c++) {
-        int left = t->head[c][0] == '<';
-        out(left ? " %-*s |" : " %*s |", w[c], t->head[c] + left);
-    }
-    out("\n|");
-    for (c = 0; c < t->ncols; c++) {
-        int left = t->head[c][0] == '<';
-        out(" ");
-        for (i = 0; i < w[c] - 1; i++) out("-");
-        out(left ? "- |" : ": |");
-    }
-    out("\n");
-    for (r = 0; r < t->nrows; r++) {
-        out("|");
-        for (c = 0; c < t->ncols; c++) {
-            int left = t->head[c][0] == '<';
-            out(left ? " %-*s |" : " %*s |", w[c], t->cells[r][c]);
-        }
-        out("\n");
-    }
-    out("\n");
-}
 
 /* ==== JSON ======================================================================== */
-static void json_str(FILE *f, const char *s)
-{
-    fputc('"', f);
-    for (; s && *s; s++) {
-        unsigned char c = (unsigned char)*s;
-        if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
-        else if (c == '\n') fputs("\\n", f);
-        else if (c < 0x20) fprintf(f, "\\u%04x", c);
-        else fputc(c, f);
-    }
-    fputc('"', f);
-}
-
-static void json_num(FILE *f, double v)
-{
-    if (isfinite(v)) fprintf(f, "%.6g", v);
-    else fputs("null", f);
-}
-
-static void json_ms(FILE *f, double v)
-{
-    if (isfinite(v)) fprintf(f, "%.4f", v);
-    else fputs("null", f);
-}
 
 static void json_result(FILE *f, const result *u, int repeat)
 {
@@ -688,103 +534,43 @@ static void json_result(FILE *f, const result *u, int repeat)
     int i;
     stages_string(u->plan.stages, st, sizeof st);
     fputs("      {\"scene\": ", f);
-    json_str(f, scene_defs[u->scene].name);
+    bench_json_str(f, scene_defs[u->scene].name);
     fputs(", \"title\": ", f);
-    json_str(f, scene_defs[u->scene].title);
+    bench_json_str(f, scene_defs[u->scene].title);
     fprintf(f, ",\n       \"plan\": {\"stages\": %u, \"stage_names\": ", u->plan.stages);
-    json_str(f, st);
+    bench_json_str(f, st);
     fprintf(f, ", \"base_path\": %s, \"num_isosurfaces\": %u, \"num_lights\": %u, \"num_shadow_lights\": %u, "
                "\"ao_samples\": %u, \"num_clip_planes\": %u, \"max_layers\": %u, \"secondary_rays_per_hit\": %u},\n",
             is_base_plan(u->plan.stages) ? "true" : "false", u->plan.num_isosurfaces, u->plan.num_lights,
             u->plan.num_shadow_lights, u->plan.ao_samples, u->plan.num_clip_planes, u->plan.max_layers,
             u->plan.secondary_rays_per_hit);
-    fputs("       \"median_ms\": ", f); json_ms(f, u->med);
-    fputs(", \"min_ms\": ", f); json_ms(f, u->min);
-    fputs(", \"max_ms\": ", f); json_ms(f, u->max);
-    fputs(", \"ratio_to_base\": ", f); json_num(f, u->ratio);
+    fputs("       \"median_ms\": ", f); bench_json_ms(f, u->med);
+    fputs(", \"min_ms\": ", f); bench_json_ms(f, u->min);
+    fputs(", \"max_ms\": ", f); bench_json_ms(f, u->max);
+    fputs(", \"ratio_to_base\": ", f); bench_json_num(f, u->ratio);
     fputs(", \"samples_ms\": [", f);
     for (i = 0; i < repeat; i++) {
         if (i) fputs(", ", f);
-        json_ms(f, u->ms[i]);
+        bench_json_ms(f, u->ms[i]);
     }
-    fputs("],\n       \"median_cpu_ms\": ", f); json_ms(f, u->cpu_med);
-    fputs(", \"cpu_ratio_to_base\": ", f); json_num(f, u->cpu_ratio);
+    fputs("],\n       \"median_cpu_ms\": ", f); bench_json_ms(f, u->cpu_med);
+    fputs(", \"cpu_ratio_to_base\": ", f); bench_json_num(f, u->cpu_ratio);
     fputs(", \"samples_cpu_ms\": [", f);
     for (i = 0; i < repeat; i++) {
         if (i) fputs(", ", f);
-        json_ms(f, u->cpu[i]);
+        bench_json_ms(f, u->cpu[i]);
     }
     fprintf(f, "],\n       \"stats\": {\"rays_cast\": %llu, \"hits\": %llu, \"misses\": %llu, \"traversal_steps\": %llu, "
                "\"cells_tested\": %llu, \"time_phase1_ms\": ",
             (unsigned long long)u->st.rays_cast, (unsigned long long)u->st.hits, (unsigned long long)u->st.misses,
             (unsigned long long)u->st.traversal_steps, (unsigned long long)u->st.cells_tested);
-    json_ms(f, u->st.time_phase1_ms);
-    fputs(", \"time_phase2_ms\": ", f); json_ms(f, u->st.time_phase2_ms);
-    fputs(", \"time_total_ms\": ", f); json_ms(f, u->st.time_total_ms);
+    bench_json_ms(f, u->st.time_phase1_ms);
+    fputs(", \"time_phase2_ms\": ", f); bench_json_ms(f, u->st.time_phase2_ms);
+    fputs(", \"time_total_ms\": ", f); bench_json_ms(f, u->st.time_total_ms);
     fputs("}}", f);
 }
 
 /* ==== Machine ======================================================================= */
-typedef struct machine {
-    long online_cpus;
-    char cpu_model[128];
-    struct utsname un;
-    int have_un;
-    double load_before[3], load_after[3];
-    int have_load;
-    char timestamp[32];
-} machine;
-
-static int read_loadavg(double l[3])
-{
-    FILE *f = fopen("/proc/loadavg", "r");
-    int n;
-    if (!f) return 0;
-    n = fscanf(f, "%lf %lf %lf", &l[0], &l[1], &l[2]);
-    fclose(f);
-    return n == 3;
-}
-
-static void machine_info(machine *m)
-{
-    FILE *f;
-    time_t t = time(NULL);
-    struct tm tm;
-    memset(m, 0, sizeof *m);
-    m->online_cpus = sysconf(_SC_NPROCESSORS_ONLN);
-    m->have_un = uname(&m->un) == 0;
-    snprintf(m->cpu_model, sizeof m->cpu_model, "unknown");
-    f = fopen("/proc/cpuinfo", "r");
-    if (f) {
-        char line[512];
-        while (fgets(line, sizeof line, f)) {
-            char *colon = strchr(line, ':');
-            if (!strncmp(line, "model name", 10) && colon) {
-                char *s = colon + 1, *e;
-                while (*s == ' ' || *s == '\t') s++;
-                e = s + strlen(s);
-                while (e > s && (e[-1] == '\n' || e[-1] == ' ')) *--e = '\0';
-                snprintf(m->cpu_model, sizeof m->cpu_model, "%s", s);
-                break;
-            }
-        }
-        fclose(f);
-    }
-    m->have_load = read_loadavg(m->load_before);
-    if (gmtime_r(&t, &tm)) strftime(m->timestamp, sizeof m->timestamp, "%Y-%m-%dT%H:%M:%SZ", &tm);
-}
-
-static void command_line(char *buf, size_t n, int argc, char **argv)
-{
-    size_t used = 0;
-    int i;
-    buf[0] = '\0';
-    for (i = 0; i < argc && used + 1 < n; i++) {
-        int w = snprintf(buf + used, n - used, "%s%s", i ? " " : "", argv[i]);
-        if (w < 0) break;
-        used += (size_t)w;
-    }
-}
 
 /* ==== Main ============================================================================ */
 typedef struct target {
@@ -802,7 +588,7 @@ static const target targets[] = {
 int main(int argc, char **argv)
 {
     options o;
-    machine mach;
+    bench_machine mach;
     dataset ds[2];
     result res[2][NUM_SCENES];
     int nres[2] = {0, 0}, nds = 0, i, j, rc, all_met = 1;
@@ -812,41 +598,39 @@ int main(int argc, char **argv)
     rc = parse_options(argc, argv, &o);
     if (rc == 1) { usage(stdout); return 0; }
     if (rc < 0) return EXIT_USAGE;
-    command_line(cmd, sizeof cmd, argc, argv);
-    machine_info(&mach);
+    bench_command_line(cmd, sizeof cmd, argc, argv);
+    bench_machine_info(&mach);
 
     if (o.datasets & DS_CT) load_dataset(&ds[nds++], DS_CT, &o);
     if (o.datasets & DS_TURB) load_dataset(&ds[nds++], DS_TURB, &o);
     for (i = 0; i < nds; i++) nres[i] = measure_dataset(&ds[i], &o, res[i]);
-    mach.have_load = mach.have_load && read_loadavg(mach.load_after);
+    mach.have_load = mach.have_load && bench_read_loadavg(mach.load_after);
 
     /* ---- Report ---- */
     if (o.markdown) {
-        md_fp = fopen(o.markdown, "w");
-        if (!md_fp) { fprintf(stderr, PROG ": cannot write %s\n", o.markdown); return 1; }
+        bench_md = fopen(o.markdown, "w");
+        if (!bench_md) { fprintf(stderr, PROG ": cannot write %s\n", o.markdown); return 1; }
     }
-    out("# isocast effects benchmark: %dx%d, %s mode, %d thread%s\n\n", o.image, o.image,
+    bench_out("# isocast effects benchmark: %dx%d, %s mode, %d thread%s\n\n", o.image, o.image,
         o.mode == ISOCAST_MODE_HYBRID ? "hybrid" : "standard", o.threads, o.threads == 1 ? "" : "s");
-    out("- command: `%s`\n", cmd);
-    out("- isocast %s; %s; %ld online CPUs", isocast_version_string(), mach.cpu_model, mach.online_cpus);
-    if (mach.have_un) out("; %s %s %s", mach.un.sysname, mach.un.release, mach.un.machine);
-    out("; %s\n", mach.timestamp);
-    if (mach.have_load)
-        out("- load average (1/5/15 min) before: %.2f %.2f %.2f, after: %.2f %.2f %.2f\n", mach.load_before[0],
-            mach.load_before[1], mach.load_before[2], mach.load_after[0], mach.load_after[1], mach.load_after[2]);
+    bench_out("- command: `%s`\n", cmd);
+    bench_out("- isocast %s; %s; %ld online CPUs", isocast_version_string(), mach.cpu_model, mach.online_cpus);
+    if (mach.have_un) bench_out("; %s %s %s", mach.un.sysname, mach.un.release, mach.un.machine);
+    bench_out("; %s\n", mach.timestamp);
+    bench_out_loadavg(&mach);
     for (i = 0; i < nds; i++) {
         const dataset *d = &ds[i];
-        out("- %s: %s %ux%ux%u (made in %.0f ms), base isovalue %g, two isovalues %g (translucent) / %g; "
+        bench_out("- %s: %s %ux%ux%u (made in %.0f ms), base isovalue %g, two isovalues %g (translucent) / %g; "
             "view phi %g theta %g zoom %g; index built in %.0f ms\n",
             d->name, d->title, d->vi.dims[0], d->vi.dims[1], d->vi.dims[2], d->gen_ms, d->iso, d->iso_outer,
             d->iso_inner, d->phi, d->theta, d->zoom, d->xi.build_ms);
     }
-    out("- frames: every scene has its own renderer; interleaved rounds (one frame of each scene per round), "
+    bench_out("- frames: every scene has its own renderer; interleaved rounds (one frame of each scene per round), "
         "the first a warm-up; ms is the median of %d rounds of time_total_ms (render() to DONE); x base is the "
         "scene's median over the base scene's on the same dataset; CPU ms: the median of the process's CPU "
         "time over the frame (all threads; it leaves out waiting for a CPU on a shared machine)\n\n", o.repeat);
 
-    out("## Scenes\n\n"
+    bench_out("## Scenes\n\n"
         "- base: one isovalue, the default headlight (diffuse), colour + depth channels\n"
         "- depth only / hit mask only: CHANNELS = DEPTH / HIT_MASK (no colour, no normals)\n"
         "- specular: SPECULAR 0.5 (Blinn-Phong, SHININESS 32) on the headlight\n"
@@ -862,115 +646,112 @@ int main(int argc, char **argv)
     for (i = 0; i < nds; i++) {
         static const char *const head[11] = {"<scene", "<path", "<plan stages", "2nd rays/hit", "hits", "ms",
                                              "min ms", "max ms", "x base", "CPU ms", "CPU x base"};
-        table t;
-        out("## %s %ux%ux%u\n\n", ds[i].name, ds[i].vi.dims[0], ds[i].vi.dims[1], ds[i].vi.dims[2]);
-        tbl_init(&t, 11, head);
+        bench_table t;
+        bench_out("## %s %ux%ux%u\n\n", ds[i].name, ds[i].vi.dims[0], ds[i].vi.dims[1], ds[i].vi.dims[2]);
+        bench_tbl_init(&t, 11, head, CELL);
         for (j = 0; j < nres[i]; j++) {
             const result *u = &res[i][j];
             char st[256];
             stages_string(u->plan.stages, st, sizeof st);
-            tbl_row(&t);
-            tbl_set(&t, 0, "%s", scene_defs[u->scene].title);
-            tbl_set(&t, 1, "%s", is_base_plan(u->plan.stages) ? "base" : "full");
-            tbl_set(&t, 2, "%s", st);
-            tbl_set(&t, 3, "%u", u->plan.secondary_rays_per_hit);
-            tbl_set(&t, 4, "%llu", (unsigned long long)u->st.hits);
-            tbl_set(&t, 5, "%.1f", u->med);
-            tbl_set(&t, 6, "%.1f", u->min);
-            tbl_set(&t, 7, "%.1f", u->max);
-            tbl_set(&t, 8, "%.2f", u->ratio);
-            tbl_set(&t, 9, "%.1f", u->cpu_med);
-            tbl_set(&t, 10, "%.2f", u->cpu_ratio);
+            bench_tbl_row(&t);
+            bench_tbl_set(&t, 0, "%s", scene_defs[u->scene].title);
+            bench_tbl_set(&t, 1, "%s", is_base_plan(u->plan.stages) ? "base" : "full");
+            bench_tbl_set(&t, 2, "%s", st);
+            bench_tbl_set(&t, 3, "%u", u->plan.secondary_rays_per_hit);
+            bench_tbl_set(&t, 4, "%llu", (unsigned long long)u->st.hits);
+            bench_tbl_set(&t, 5, "%.1f", u->med);
+            bench_tbl_set(&t, 6, "%.1f", u->min);
+            bench_tbl_set(&t, 7, "%.1f", u->max);
+            bench_tbl_set(&t, 8, "%.2f", u->ratio);
+            bench_tbl_set(&t, 9, "%.1f", u->cpu_med);
+            bench_tbl_set(&t, 10, "%.2f", u->cpu_ratio);
         }
-        tbl_print(&t);
+        bench_tbl_print(&t);
     }
 
     if (nds > 1) {
         static const char *const head[5] = {"<scene", "ct ms", "ct x base", "turbulence ms", "turbulence x base"};
-        table t;
-        out("## Summary (x base)\n\n");
-        tbl_init(&t, 5, head);
+        bench_table t;
+        bench_out("## Summary (x base)\n\n");
+        bench_tbl_init(&t, 5, head, CELL);
         for (j = 0; j < NUM_SCENES; j++) {
             const result *a = find(res[0], nres[0], j), *b = find(res[1], nres[1], j);
             if (!a || !b) continue;
-            tbl_row(&t);
-            tbl_set(&t, 0, "%s", scene_defs[j].title);
-            tbl_set(&t, 1, "%.1f", a->med);
-            tbl_set(&t, 2, "%.2f", a->ratio);
-            tbl_set(&t, 3, "%.1f", b->med);
-            tbl_set(&t, 4, "%.2f", b->ratio);
+            bench_tbl_row(&t);
+            bench_tbl_set(&t, 0, "%s", scene_defs[j].title);
+            bench_tbl_set(&t, 1, "%.1f", a->med);
+            bench_tbl_set(&t, 2, "%.2f", a->ratio);
+            bench_tbl_set(&t, 3, "%.1f", b->med);
+            bench_tbl_set(&t, 4, "%.2f", b->ratio);
         }
-        tbl_print(&t);
+        bench_tbl_print(&t);
     }
 
     {
         static const char *const head[5] = {"<target", "<dataset", "x base", "CPU x base", "<met"};
-        table t;
-        out("## Targets\n\n");
-        tbl_init(&t, 5, head);
+        bench_table t;
+        bench_out("## Targets\n\n");
+        bench_tbl_init(&t, 5, head, CELL);
         for (j = 0; j < NUM_TARGETS; j++)
             for (i = 0; i < nds; i++) {
                 const result *u = find(res[i], nres[i], targets[j].scene);
                 if (!u) continue;
-                tbl_row(&t);
-                tbl_set(&t, 0, "%s", targets[j].what);
-                tbl_set(&t, 1, "%s", ds[i].name);
-                tbl_set(&t, 2, "%.2f", u->ratio);
-                tbl_set(&t, 3, "%.2f", u->cpu_ratio);
-                tbl_set(&t, 4, "%s", u->ratio <= targets[j].limit ? "yes" : "NO");
+                bench_tbl_row(&t);
+                bench_tbl_set(&t, 0, "%s", targets[j].what);
+                bench_tbl_set(&t, 1, "%s", ds[i].name);
+                bench_tbl_set(&t, 2, "%.2f", u->ratio);
+                bench_tbl_set(&t, 3, "%.2f", u->cpu_ratio);
+                bench_tbl_set(&t, 4, "%s", u->ratio <= targets[j].limit ? "yes" : "NO");
                 if (!(u->ratio <= targets[j].limit)) all_met = 0;
             }
-        tbl_print(&t);
-        out("The base frame against the library before the effects: bench/compare_base.sh "
+        bench_tbl_print(&t);
+        bench_out("The base frame against the library before the effects: bench/compare_base.sh "
             "(docs/bench/effects_base.md).\n");
     }
 
-    if (md_fp && fclose(md_fp) != 0) { fprintf(stderr, PROG ": cannot write %s\n", o.markdown); return 1; }
-    md_fp = NULL;
+    if (bench_md && fclose(bench_md) != 0) { fprintf(stderr, PROG ": cannot write %s\n", o.markdown); return 1; }
+    bench_md = NULL;
 
     if (o.json) {
         jf = fopen(o.json, "w");
         if (!jf) { fprintf(stderr, PROG ": cannot write %s\n", o.json); return 1; }
         fputs("{\n  \"benchmark\": \"effects\",\n  \"command\": ", jf);
-        json_str(jf, cmd);
+        bench_json_str(jf, cmd);
         fputs(",\n  \"isocast_version\": ", jf);
-        json_str(jf, isocast_version_string());
+        bench_json_str(jf, isocast_version_string());
         fputs(",\n  \"machine\": {\"cpu_model\": ", jf);
-        json_str(jf, mach.cpu_model);
+        bench_json_str(jf, mach.cpu_model);
         fprintf(jf, ", \"online_cpus\": %ld, \"system\": ", mach.online_cpus);
-        json_str(jf, mach.have_un ? mach.un.sysname : "");
+        bench_json_str(jf, mach.have_un ? mach.un.sysname : "");
         fputs(", \"release\": ", jf);
-        json_str(jf, mach.have_un ? mach.un.release : "");
+        bench_json_str(jf, mach.have_un ? mach.un.release : "");
         fputs(", \"arch\": ", jf);
-        json_str(jf, mach.have_un ? mach.un.machine : "");
+        bench_json_str(jf, mach.have_un ? mach.un.machine : "");
         fputs(", \"timestamp\": ", jf);
-        json_str(jf, mach.timestamp);
-        if (mach.have_load)
-            fprintf(jf, ", \"loadavg_before\": [%.2f, %.2f, %.2f], \"loadavg_after\": [%.2f, %.2f, %.2f]",
-                    mach.load_before[0], mach.load_before[1], mach.load_before[2], mach.load_after[0],
-                    mach.load_after[1], mach.load_after[2]);
+        bench_json_str(jf, mach.timestamp);
+        bench_json_loadavg(jf, &mach);
         fprintf(jf, "},\n  \"options\": {\"size\": %d, \"seed\": %llu, \"image\": %d, \"threads\": %d, \"mode\": \"%s\", "
                     "\"repeat\": %d, \"warmup_rounds\": 1, \"interleaved\": true},\n",
                 o.size, o.seed, o.image, o.threads, o.mode == ISOCAST_MODE_HYBRID ? "hybrid" : "standard", o.repeat);
         fputs("  \"targets\": {\"shadow_light_max_ratio\": ", jf);
-        json_num(jf, TARGET_SHADOW);
+        bench_json_num(jf, TARGET_SHADOW);
         fputs(", \"depth_only_max_ratio\": ", jf);
-        json_num(jf, TARGET_DEPTH);
+        bench_json_num(jf, TARGET_DEPTH);
         fprintf(jf, ", \"all_met\": %s},\n  \"datasets\": [\n", all_met ? "true" : "false");
         for (i = 0; i < nds; i++) {
             const dataset *d = &ds[i];
             fputs("    {\"name\": ", jf);
-            json_str(jf, d->name);
+            bench_json_str(jf, d->name);
             fputs(", \"title\": ", jf);
-            json_str(jf, d->title);
+            bench_json_str(jf, d->title);
             fprintf(jf, ", \"dims\": [%u, %u, %u], \"make_ms\": ", d->vi.dims[0], d->vi.dims[1], d->vi.dims[2]);
-            json_ms(jf, d->gen_ms);
-            fputs(", \"iso\": ", jf); json_num(jf, d->iso);
-            fputs(", \"iso_outer\": ", jf); json_num(jf, d->iso_outer);
-            fputs(", \"iso_inner\": ", jf); json_num(jf, d->iso_inner);
+            bench_json_ms(jf, d->gen_ms);
+            fputs(", \"iso\": ", jf); bench_json_num(jf, d->iso);
+            fputs(", \"iso_outer\": ", jf); bench_json_num(jf, d->iso_outer);
+            fputs(", \"iso_inner\": ", jf); bench_json_num(jf, d->iso_inner);
             fprintf(jf, ", \"view\": {\"phi\": %g, \"theta\": %g, \"zoom\": %g}, \"index_build_ms\": ", d->phi, d->theta,
                     d->zoom);
-            json_ms(jf, d->xi.build_ms);
+            bench_json_ms(jf, d->xi.build_ms);
             fputs(",\n     \"scenes\": [\n", jf);
             for (j = 0; j < nres[i]; j++) {
                 json_result(jf, &res[i][j], o.repeat);

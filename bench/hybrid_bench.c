@@ -19,14 +19,14 @@
  * 2 bad usage. */
 #include <isocast/isocast.h>
 
+#include "benchutil.h"
+
 #include "plot.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/utsname.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -34,6 +34,8 @@
 #define EXIT_USAGE 2
 #define MAX_REPEAT 100
 #define MAX_VIEWS 12
+
+const char bench_prog[] = PROG;
 
 /* ==== Options ================================================================ */
 typedef struct name_value { const char *name; int value; } name_value;
@@ -85,50 +87,16 @@ static void usage(FILE *f)
         "  -h, --help          this text\n");
 }
 
-#if defined(__GNUC__)
-static int usage_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-#endif
-static int usage_error(const char *fmt, ...)
-{
-    va_list ap;
-    fprintf(stderr, PROG ": ");
-    va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
-    va_end(ap);
-    fprintf(stderr, "\n(see " PROG " --help)\n");
-    return -1;
-}
-
-static int parse_int(const char *opt, const char *a, long lo, long hi, int *out)
-{
-    char *end;
-    long v;
-    v = strtol(a, &end, 10);
-    if (end == a || *end || v < lo || v > hi)
-        return usage_error("%s: '%s' is not an integer in %ld..%ld", opt, a, lo, hi);
-    *out = (int)v;
-    return 0;
-}
-
-static int parse_double(const char *opt, const char *a, double *out)
-{
-    char *end;
-    double v = strtod(a, &end);
-    if (end == a || *end || !isfinite(v)) return usage_error("%s: '%s' is not a finite number", opt, a);
-    *out = v;
-    return 0;
-}
-
 static int parse_sweep_view(const char *a, options *o)
 {
     double phi, theta, zoom = 0.0;
     char rest[32];
     int n = sscanf(a, "%lf,%lf,%31s", &phi, &theta, rest);
-    if (n != 3) return usage_error("--sweep-view: '%s' is not PHI,THETA,ZOOM", a);
+    if (n != 3) return bench_usage_error("--sweep-view: '%s' is not PHI,THETA,ZOOM", a);
     if (!strcmp(rest, "far")) zoom = 1.0;
     else if (!strcmp(rest, "close")) zoom = 4.0;
-    else if (parse_double("--sweep-view zoom", rest, &zoom) != 0) return -1;
-    if (!(zoom > 0.0)) return usage_error("--sweep-view: zoom must be > 0");
+    else if (bench_parse_double("--sweep-view zoom", rest, &zoom) != 0) return -1;
+    if (!(zoom > 0.0)) return bench_usage_error("--sweep-view: zoom must be > 0");
     o->sweep_phi = (float)phi;
     o->sweep_theta = (float)theta;
     o->sweep_zoom = (float)zoom;
@@ -159,10 +127,10 @@ static int parse_options(int argc, char **argv, options *o)
         char name[32];
         size_t len;
         if (!strcmp(arg, "-h") || !strcmp(arg, "--help")) return 1;
-        if (strncmp(arg, "--", 2) != 0) return usage_error("unexpected argument '%s'", arg);
+        if (strncmp(arg, "--", 2) != 0) return bench_usage_error("unexpected argument '%s'", arg);
         eq = strchr(arg, '=');
         len = eq ? (size_t)(eq - arg) : strlen(arg);
-        if (len >= sizeof name) return usage_error("unknown option '%s'", arg);
+        if (len >= sizeof name) return bench_usage_error("unknown option '%s'", arg);
         memcpy(name, arg, len);
         name[len] = '\0';
         {
@@ -172,56 +140,56 @@ static int parse_options(int argc, char **argv, options *o)
                                                 "--json", "--plot", "--sweep", NULL};
             const char *const *kn;
             for (kn = known; *kn && strcmp(*kn, name) != 0; kn++) {}
-            if (!*kn) return usage_error("unknown option '%s'", name);
+            if (!*kn) return bench_usage_error("unknown option '%s'", name);
         }
         if (!strcmp(name, "--sweep")) {
-            if (eq) return usage_error("--sweep takes no value");
+            if (eq) return bench_usage_error("--sweep takes no value");
             o->sweep = 1;
             continue;
         }
         if (eq) val = eq + 1;
         else if (i + 1 < argc) val = argv[++i];
-        else return usage_error("%s needs a value", name);
+        else return bench_usage_error("%s needs a value", name);
         if (!strcmp(name, "--dataset")) {
             const name_value *g;
             for (g = gen_names; g->name && strcmp(g->name, val) != 0; g++) {}
-            if (!g->name) return usage_error("--dataset: unknown dataset '%s' (ml|sphere|torus|nested|turbulence)", val);
+            if (!g->name) return bench_usage_error("--dataset: unknown dataset '%s' (ml|sphere|torus|nested|turbulence)", val);
             o->dataset = g->name;
             o->gen = g->value;
         } else if (!strcmp(name, "--size")) {
-            if (parse_int(name, val, 2, 4096, &o->size)) return -1;
+            if (bench_parse_int(name, val, 2, 4096, &o->size)) return -1;
         } else if (!strcmp(name, "--seed")) {
             char *end;
             o->seed = strtoull(val, &end, 10);
-            if (end == val || *end || *val == '-') return usage_error("--seed: '%s' is not an unsigned integer", val);
+            if (end == val || *end || *val == '-') return bench_usage_error("--seed: '%s' is not an unsigned integer", val);
         } else if (!strcmp(name, "--iso")) {
-            if (parse_double(name, val, &o->iso)) return -1;
+            if (bench_parse_double(name, val, &o->iso)) return -1;
             o->has_iso = 1;
         } else if (!strcmp(name, "--block")) {
-            if (parse_int(name, val, 4, 8, &o->block) || (o->block != 4 && o->block != 8))
-                return usage_error("--block: 4 or 8");
+            if (bench_parse_int(name, val, 4, 8, &o->block) || (o->block != 4 && o->block != 8))
+                return bench_usage_error("--block: 4 or 8");
         } else if (!strcmp(name, "--image")) {
-            if (parse_int(name, val, 8, 16384, &o->image)) return -1;
+            if (bench_parse_int(name, val, 8, 16384, &o->image)) return -1;
         } else if (!strcmp(name, "--threads")) {
-            if (parse_int(name, val, 0, 256, &o->threads)) return -1;
+            if (bench_parse_int(name, val, 0, 256, &o->threads)) return -1;
         } else if (!strcmp(name, "--views")) {
             if (!strcmp(val, "far")) o->views = VIEWS_FAR;
             else if (!strcmp(val, "close")) o->views = VIEWS_CLOSE;
             else if (!strcmp(val, "both")) o->views = VIEWS_BOTH;
-            else return usage_error("--views: far, close or both");
+            else return bench_usage_error("--views: far, close or both");
         } else if (!strcmp(name, "--repeat")) {
-            if (parse_int(name, val, 1, MAX_REPEAT, &o->repeat)) return -1;
+            if (bench_parse_int(name, val, 1, MAX_REPEAT, &o->repeat)) return -1;
         } else if (!strcmp(name, "--k")) {
-            if (parse_int(name, val, 1, 1024, &o->k)) return -1;
+            if (bench_parse_int(name, val, 1, 1024, &o->k)) return -1;
             o->has_k = 1;
         } else if (!strcmp(name, "--packet")) {
-            if (parse_int(name, val, 1, 4, &o->packet) || o->packet == 3) return usage_error("--packet: 1, 2 or 4");
+            if (bench_parse_int(name, val, 1, 4, &o->packet) || o->packet == 3) return bench_usage_error("--packet: 1, 2 or 4");
         } else if (!strcmp(name, "--adaptive")) {
-            if (parse_int(name, val, 0, 1, &o->adaptive)) return -1;
+            if (bench_parse_int(name, val, 0, 1, &o->adaptive)) return -1;
         } else if (!strcmp(name, "--kmax")) {
-            if (parse_int(name, val, 1, 1024, &o->kmax)) return -1;
+            if (bench_parse_int(name, val, 1, 1024, &o->kmax)) return -1;
         } else if (!strcmp(name, "--kstep")) {
-            if (parse_int(name, val, 1, 1024, &o->kstep)) return -1;
+            if (bench_parse_int(name, val, 1, 1024, &o->kstep)) return -1;
         } else if (!strcmp(name, "--sweep-view")) {
             if (parse_sweep_view(val, o)) return -1;
         } else if (!strcmp(name, "--markdown")) {
@@ -231,27 +199,14 @@ static int parse_options(int argc, char **argv, options *o)
         } else if (!strcmp(name, "--plot")) {
             o->plot = val;
         } else {
-            return usage_error("unknown option '%s'", name);
+            return bench_usage_error("unknown option '%s'", name);
         }
     }
-    if (o->plot && !o->sweep) return usage_error("--plot draws the k sweep: add --sweep");
+    if (o->plot && !o->sweep) return bench_usage_error("--plot draws the k sweep: add --sweep");
     return 0;
 }
 
 /* ==== Library calls ============================================================ */
-static void check(isocast_status st, const char *what)
-{
-    if (st == ISOCAST_OK) return;
-    fprintf(stderr, PROG ": %s failed: %s: %s\n", what, isocast_status_name(st), isocast_last_error_message());
-    exit(1);
-}
-
-static double now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
 
 /* ==== Measurements ============================================================== */
 typedef struct view {
@@ -268,46 +223,26 @@ typedef struct run {
     isocast_frame_stats st;      /* the last frame's statistics (the counters are per view) */
 } run;
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
-static double median(const double *v, int n)
-{
-    double s[MAX_REPEAT];
-    memcpy(s, v, (size_t)n * sizeof *s);
-    qsort(s, (size_t)n, sizeof *s, cmp_double);
-    return 0.5 * (s[(n - 1) / 2] + s[n / 2]);
-}
-
 /* Median of n values, sorting them in place. */
-static double median_inplace(double *v, int n)
-{
-    qsort(v, (size_t)n, sizeof *v, cmp_double);
-    return 0.5 * (v[(n - 1) / 2] + v[n / 2]);
-}
 
-static double pct(double part, double whole) { return whole > 0.0 ? 100.0 * part / whole : 0.0; }
 
 static void set_view(isocast_renderer *r, const view *v)
 {
-    check(isocast_renderer_set_orbit(r, v->phi, v->theta, v->zoom), "isocast_renderer_set_orbit");
+    bench_check(isocast_renderer_set_orbit(r, v->phi, v->theta, v->zoom), "isocast_renderer_set_orbit");
 }
 
 static void set_mode(isocast_renderer *r, int k)
 {
-    check(isocast_renderer_set_int(r, ISOCAST_PARAM_RENDER_MODE, k ? ISOCAST_MODE_HYBRID : ISOCAST_MODE_STANDARD),
+    bench_check(isocast_renderer_set_int(r, ISOCAST_PARAM_RENDER_MODE, k ? ISOCAST_MODE_HYBRID : ISOCAST_MODE_STANDARD),
           "set RENDER_MODE");
-    if (k) check(isocast_renderer_set_int(r, ISOCAST_PARAM_HYBRID_K, k), "set HYBRID_K");
+    if (k) bench_check(isocast_renderer_set_int(r, ISOCAST_PARAM_HYBRID_K, k), "set HYBRID_K");
 }
 
 static void frame(isocast_renderer *r, isocast_frame_stats *st)
 {
-    check(isocast_renderer_render_sync(r, NULL, NULL), "isocast_renderer_render_sync");
+    bench_check(isocast_renderer_render_sync(r, NULL, NULL), "isocast_renderer_render_sync");
     st->size = sizeof *st;
-    check(isocast_renderer_get_stats(r, st), "isocast_renderer_get_stats");
+    bench_check(isocast_renderer_get_stats(r, st), "isocast_renderer_get_stats");
 }
 
 /* k = 0: the standard mode; otherwise hybrid with list bound k. */
@@ -330,10 +265,10 @@ static void measure(isocast_renderer *r, const view *v, int k, int repeat, run *
         out->phase2[i] = st.time_phase2_ms;
     }
     out->st = st;
-    out->med_total = median(out->total, repeat);
-    out->med_phase1 = median(out->phase1, repeat);
-    out->med_sched = median(out->sched, repeat);
-    out->med_phase2 = median(out->phase2, repeat);
+    out->med_total = bench_median(out->total, repeat);
+    out->med_phase1 = bench_median(out->phase1, repeat);
+    out->med_sched = bench_median(out->sched, repeat);
+    out->med_phase2 = bench_median(out->phase2, repeat);
     out->min_total = out->max_total = out->total[0];
     for (i = 1; i < repeat; i++) {
         out->min_total = fmin(out->min_total, out->total[i]);
@@ -364,22 +299,22 @@ static void measure_iso_change(isocast_renderer *r, const view *v, int k, int re
     out->iso_b = iso_b;
     set_view(r, v);
     set_mode(r, k);
-    check(isocast_renderer_set_double(r, ISOCAST_PARAM_ISOVALUE, iso_a), "set ISOVALUE");
+    bench_check(isocast_renderer_set_double(r, ISOCAST_PARAM_ISOVALUE, iso_a), "set ISOVALUE");
     frame(r, &st);                                   /* warm-up at iso_a */
     out->hits_a = st.hits;
     for (i = 0; i < repeat; i++) {
-        double iso = (i % 2 == 0) ? iso_b : iso_a, t0 = now_ms();
-        check(isocast_renderer_set_double(r, ISOCAST_PARAM_ISOVALUE, iso), "set ISOVALUE");
-        check(isocast_renderer_render_sync(r, NULL, NULL), "isocast_renderer_render_sync");
-        out->wall[i] = now_ms() - t0;
+        double iso = (i % 2 == 0) ? iso_b : iso_a, t0 = bench_now_ms();
+        bench_check(isocast_renderer_set_double(r, ISOCAST_PARAM_ISOVALUE, iso), "set ISOVALUE");
+        bench_check(isocast_renderer_render_sync(r, NULL, NULL), "isocast_renderer_render_sync");
+        out->wall[i] = bench_now_ms() - t0;
         st.size = sizeof st;
-        check(isocast_renderer_get_stats(r, &st), "isocast_renderer_get_stats");
+        bench_check(isocast_renderer_get_stats(r, &st), "isocast_renderer_get_stats");
         out->frame[i] = st.time_total_ms;
         if (i == 0) out->hits_b = st.hits;
     }
-    check(isocast_renderer_set_double(r, ISOCAST_PARAM_ISOVALUE, iso_a), "set ISOVALUE");
-    out->med_wall = median(out->wall, repeat);
-    out->med_frame = median(out->frame, repeat);
+    bench_check(isocast_renderer_set_double(r, ISOCAST_PARAM_ISOVALUE, iso_a), "set ISOVALUE");
+    out->med_wall = bench_median(out->wall, repeat);
+    out->med_frame = bench_median(out->frame, repeat);
     out->min_wall = out->max_wall = out->wall[0];
     for (i = 1; i < repeat; i++) {
         out->min_wall = fmin(out->min_wall, out->wall[i]);
@@ -388,98 +323,10 @@ static void measure_iso_change(isocast_renderer *r, const view *v, int k, int re
 }
 
 /* ==== Report: stdout + the markdown file ========================================== */
-static FILE *md_fp;
-
-#if defined(__GNUC__)
-static void out(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-#endif
-static void out(const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    vfprintf(stdout, fmt, ap);
-    va_end(ap);
-    if (md_fp) {
-        va_start(ap, fmt);
-        vfprintf(md_fp, fmt, ap);
-        va_end(ap);
-    }
-}
 
 /* An aligned markdown table: header names starting with '<' are left-aligned
  * text columns, the others right-aligned numbers. */
 #define CELL 40
-#define MAX_COLS 16
-typedef struct table {
-    int    ncols, nrows, cap;
-    const char *head[MAX_COLS];
-    char (*cells)[MAX_COLS][CELL];
-} table;
-
-static void tbl_init(table *t, int ncols, const char *const *head)
-{
-    int i;
-    memset(t, 0, sizeof *t);
-    t->ncols = ncols;
-    for (i = 0; i < ncols; i++) t->head[i] = head[i];
-}
-
-static void tbl_row(table *t)
-{
-    if (t->nrows == t->cap) {
-        int cap = t->cap ? 2 * t->cap : 16;
-        void *c = realloc(t->cells, (size_t)cap * sizeof *t->cells);
-        if (!c) { fprintf(stderr, PROG ": out of memory\n"); exit(1); }
-        t->cells = (char (*)[MAX_COLS][CELL])c;
-        t->cap = cap;
-    }
-    memset(t->cells[t->nrows], 0, sizeof t->cells[t->nrows]);
-    t->nrows++;
-}
-
-static void tbl_set(table *t, int col, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(t->cells[t->nrows - 1][col], CELL, fmt, ap);
-    va_end(ap);
-}
-
-static void tbl_print(table *t)
-{
-    int w[MAX_COLS], c, r, i;
-    for (c = 0; c < t->ncols; c++) {
-        const char *h = t->head[c] + (t->head[c][0] == '<');
-        w[c] = (int)strlen(h) > 3 ? (int)strlen(h) : 3;
-        for (r = 0; r < t->nrows; r++)
-            if ((int)strlen(t->cells[r][c]) > w[c]) w[c] = (int)strlen(t->cells[r][c]);
-    }
-    out("|");
-    for (c = 0; c < t->ncols; c++) {
-        int left = t->head[c][0] == '<';
-        out(left ? " %-*s |" : " %*s |", w[c], t->head[c] + left);
-    }
-    out("\n|");
-    for (c = 0; c < t->ncols; c++) {
-        int left = t->head[c][0] == '<';
-        out(" ");
-        for (i = 0; i < w[c] - 1; i++) out("-");
-        out(left ? "- |" : ": |");
-    }
-    out("\n");
-    for (r = 0; r < t->nrows; r++) {
-        out("|");
-        for (c = 0; c < t->ncols; c++) {
-            int left = t->head[c][0] == '<';
-            out(left ? " %-*s |" : " %*s |", w[c], t->cells[r][c]);
-        }
-        out("\n");
-    }
-    out("\n");
-    free(t->cells);
-    t->cells = NULL;
-    t->nrows = t->cap = 0;
-}
 
 static const char *mode_name(int mode) { return mode == ISOCAST_MODE_HYBRID ? "hybrid" : "standard"; }
 
@@ -500,69 +347,33 @@ static void mean_add(mean_row *m, const run *u, int n)
     m->phase2 += u->med_phase2 / n;
 }
 
-static void compare_row(table *t, const char *name, int mode, double steps, double rays, double misses,
+static void compare_row(bench_table *t, const char *name, int mode, double steps, double rays, double misses,
                         double cells, double hits, double total, double phase1, double std_steps, double std_total)
 {
-    tbl_row(t);
-    tbl_set(t, 0, "%s", name);
-    tbl_set(t, 1, "%s", mode_name(mode));
-    tbl_set(t, 2, "%.0f", steps);
-    tbl_set(t, 3, "%.0f", rays);
-    tbl_set(t, 4, "%.0f", misses);
-    tbl_set(t, 5, "%.1f", pct(misses, rays));
-    tbl_set(t, 6, "%.0f", cells);
-    tbl_set(t, 7, "%.0f", hits);
-    tbl_set(t, 8, "%.1f", total);
+    bench_tbl_row(t);
+    bench_tbl_set(t, 0, "%s", name);
+    bench_tbl_set(t, 1, "%s", mode_name(mode));
+    bench_tbl_set(t, 2, "%.0f", steps);
+    bench_tbl_set(t, 3, "%.0f", rays);
+    bench_tbl_set(t, 4, "%.0f", misses);
+    bench_tbl_set(t, 5, "%.1f", bench_pct(misses, rays));
+    bench_tbl_set(t, 6, "%.0f", cells);
+    bench_tbl_set(t, 7, "%.0f", hits);
+    bench_tbl_set(t, 8, "%.1f", total);
     if (mode == ISOCAST_MODE_HYBRID) {
-        tbl_set(t, 9, "%.1f", phase1);
-        tbl_set(t, 10, "%.1f", pct(phase1, total));
-        tbl_set(t, 11, "%.2f", steps > 0 ? std_steps / steps : 0.0);
-        tbl_set(t, 12, "%.2f", total > 0 ? std_total / total : 0.0);
+        bench_tbl_set(t, 9, "%.1f", phase1);
+        bench_tbl_set(t, 10, "%.1f", bench_pct(phase1, total));
+        bench_tbl_set(t, 11, "%.2f", steps > 0 ? std_steps / steps : 0.0);
+        bench_tbl_set(t, 12, "%.2f", total > 0 ? std_total / total : 0.0);
     } else {
-        tbl_set(t, 9, "-");
-        tbl_set(t, 10, "-");
-        tbl_set(t, 11, "");
-        tbl_set(t, 12, "");
+        bench_tbl_set(t, 9, "-");
+        bench_tbl_set(t, 10, "-");
+        bench_tbl_set(t, 11, "%s", "");
+        bench_tbl_set(t, 12, "%s", "");
     }
 }
 
 /* ==== JSON ======================================================================== */
-static void json_str(FILE *f, const char *s)
-{
-    fputc('"', f);
-    for (; s && *s; s++) {
-        unsigned char c = (unsigned char)*s;
-        if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
-        else if (c == '\n') fputs("\\n", f);
-        else if (c == '\t') fputs("\\t", f);
-        else if (c < 0x20) fprintf(f, "\\u%04x", c);
-        else fputc(c, f);
-    }
-    fputc('"', f);
-}
-
-static void json_num(FILE *f, double v)
-{
-    if (isfinite(v)) fprintf(f, "%.6g", v);
-    else fputs("null", f);
-}
-
-static void json_ms(FILE *f, double v)
-{
-    if (isfinite(v)) fprintf(f, "%.4f", v);
-    else fputs("null", f);
-}
-
-static void json_array(FILE *f, const double *v, int n)
-{
-    int i;
-    fputc('[', f);
-    for (i = 0; i < n; i++) {
-        if (i) fputs(", ", f);
-        json_ms(f, v[i]);
-    }
-    fputc(']', f);
-}
 
 static void json_stats(FILE *f, const isocast_frame_stats *s)
 {
@@ -578,10 +389,10 @@ static void json_stats(FILE *f, const isocast_frame_stats *s)
             (unsigned long long)s->lists_empty, (unsigned long long)s->lists_partial,
             (unsigned long long)s->lists_full, (unsigned long long)s->miss_after_partial,
             (unsigned long long)s->miss_after_full, (unsigned long long)s->resumed);
-    fputs("\"time_phase1_ms\": ", f); json_ms(f, s->time_phase1_ms);
-    fputs(", \"time_schedule_ms\": ", f); json_ms(f, s->time_schedule_ms);
-    fputs(", \"time_phase2_ms\": ", f); json_ms(f, s->time_phase2_ms);
-    fputs(", \"time_total_ms\": ", f); json_ms(f, s->time_total_ms);
+    fputs("\"time_phase1_ms\": ", f); bench_json_ms(f, s->time_phase1_ms);
+    fputs(", \"time_schedule_ms\": ", f); bench_json_ms(f, s->time_schedule_ms);
+    fputs(", \"time_phase2_ms\": ", f); bench_json_ms(f, s->time_phase2_ms);
+    fputs(", \"time_total_ms\": ", f); bench_json_ms(f, s->time_total_ms);
     fputc('}', f);
 }
 
@@ -590,21 +401,21 @@ static void json_run(FILE *f, const run *u, const char *indent)
     double rays = (double)u->st.rays_cast;
     fprintf(f, "{\"mode\": \"%s\", \"k\": %d, \"repeat\": %d,\n%s \"median_total_ms\": ", mode_name(u->mode), u->k,
             u->n, indent);
-    json_ms(f, u->med_total);
-    fputs(", \"median_phase1_ms\": ", f); json_ms(f, u->med_phase1);
-    fputs(", \"median_schedule_ms\": ", f); json_ms(f, u->med_sched);
-    fputs(", \"median_phase2_ms\": ", f); json_ms(f, u->med_phase2);
-    fputs(", \"min_total_ms\": ", f); json_ms(f, u->min_total);
-    fputs(", \"max_total_ms\": ", f); json_ms(f, u->max_total);
-    fprintf(f, ",\n%s \"samples_total_ms\": ", indent); json_array(f, u->total, u->n);
-    fputs(", \"samples_phase1_ms\": ", f); json_array(f, u->phase1, u->n);
-    fprintf(f, ",\n%s \"samples_schedule_ms\": ", indent); json_array(f, u->sched, u->n);
-    fputs(", \"samples_phase2_ms\": ", f); json_array(f, u->phase2, u->n);
-    fprintf(f, ",\n%s \"misses_pct\": ", indent); json_num(f, pct((double)u->st.misses, rays));
-    fputs(", \"phase1_pct\": ", f); json_num(f, pct(u->med_phase1, u->med_total));
-    fputs(", \"resumed_pct\": ", f); json_num(f, pct((double)u->st.resumed, rays));
-    fputs(", \"miss_after_partial_pct\": ", f); json_num(f, pct((double)u->st.miss_after_partial, rays));
-    fputs(", \"miss_after_full_pct\": ", f); json_num(f, pct((double)u->st.miss_after_full, rays));
+    bench_json_ms(f, u->med_total);
+    fputs(", \"median_phase1_ms\": ", f); bench_json_ms(f, u->med_phase1);
+    fputs(", \"median_schedule_ms\": ", f); bench_json_ms(f, u->med_sched);
+    fputs(", \"median_phase2_ms\": ", f); bench_json_ms(f, u->med_phase2);
+    fputs(", \"min_total_ms\": ", f); bench_json_ms(f, u->min_total);
+    fputs(", \"max_total_ms\": ", f); bench_json_ms(f, u->max_total);
+    fprintf(f, ",\n%s \"samples_total_ms\": ", indent); bench_json_array(f, u->total, u->n);
+    fputs(", \"samples_phase1_ms\": ", f); bench_json_array(f, u->phase1, u->n);
+    fprintf(f, ",\n%s \"samples_schedule_ms\": ", indent); bench_json_array(f, u->sched, u->n);
+    fputs(", \"samples_phase2_ms\": ", f); bench_json_array(f, u->phase2, u->n);
+    fprintf(f, ",\n%s \"misses_pct\": ", indent); bench_json_num(f, bench_pct((double)u->st.misses, rays));
+    fputs(", \"phase1_pct\": ", f); bench_json_num(f, bench_pct(u->med_phase1, u->med_total));
+    fputs(", \"resumed_pct\": ", f); bench_json_num(f, bench_pct((double)u->st.resumed, rays));
+    fputs(", \"miss_after_partial_pct\": ", f); bench_json_num(f, bench_pct((double)u->st.miss_after_partial, rays));
+    fputs(", \"miss_after_full_pct\": ", f); bench_json_num(f, bench_pct((double)u->st.miss_after_full, rays));
     fprintf(f, ",\n%s \"stats\": ", indent);
     json_stats(f, &u->st);
     fputc('}', f);
@@ -613,92 +424,31 @@ static void json_run(FILE *f, const run *u, const char *indent)
 static void json_view(FILE *f, const view *v)
 {
     fputs("{\"name\": ", f);
-    json_str(f, v->name);
+    bench_json_str(f, v->name);
     fputs(", \"group\": ", f);
-    json_str(f, v->group);
+    bench_json_str(f, v->group);
     fprintf(f, ", \"phi\": %g, \"theta\": %g, \"zoom\": %g}", v->phi, v->theta, v->zoom);
 }
 
 static void json_iso(FILE *f, const iso_run *u)
 {
     fprintf(f, "{\"mode\": \"%s\", \"k\": %d, \"repeat\": %d, \"iso_a\": ", mode_name(u->mode), u->k, u->n);
-    json_num(f, u->iso_a);
-    fputs(", \"iso_b\": ", f); json_num(f, u->iso_b);
+    bench_json_num(f, u->iso_a);
+    fputs(", \"iso_b\": ", f); bench_json_num(f, u->iso_b);
     fprintf(f, ", \"hits_a\": %llu, \"hits_b\": %llu", (unsigned long long)u->hits_a, (unsigned long long)u->hits_b);
-    fputs(", \"median_wall_ms\": ", f); json_ms(f, u->med_wall);
-    fputs(", \"min_wall_ms\": ", f); json_ms(f, u->min_wall);
-    fputs(", \"max_wall_ms\": ", f); json_ms(f, u->max_wall);
-    fputs(", \"median_frame_ms\": ", f); json_ms(f, u->med_frame);
-    fputs(", \"samples_wall_ms\": ", f); json_array(f, u->wall, u->n);
-    fputs(", \"samples_frame_ms\": ", f); json_array(f, u->frame, u->n);
+    fputs(", \"median_wall_ms\": ", f); bench_json_ms(f, u->med_wall);
+    fputs(", \"min_wall_ms\": ", f); bench_json_ms(f, u->min_wall);
+    fputs(", \"max_wall_ms\": ", f); bench_json_ms(f, u->max_wall);
+    fputs(", \"median_frame_ms\": ", f); bench_json_ms(f, u->med_frame);
+    fputs(", \"samples_wall_ms\": ", f); bench_json_array(f, u->wall, u->n);
+    fputs(", \"samples_frame_ms\": ", f); bench_json_array(f, u->frame, u->n);
     fputc('}', f);
 }
 
 /* ==== Machine ======================================================================= */
-typedef struct machine {
-    long online_cpus, configured_cpus;
-    char cpu_model[128];
-    struct utsname un;
-    int have_un;
-    double load_before[3], load_after[3];
-    int have_load;
-    char timestamp[32];
-} machine;
-
-static int read_loadavg(double l[3])
-{
-    FILE *f = fopen("/proc/loadavg", "r");
-    int n;
-    if (!f) return 0;
-    n = fscanf(f, "%lf %lf %lf", &l[0], &l[1], &l[2]);
-    fclose(f);
-    return n == 3;
-}
-
-static void machine_info(machine *m)
-{
-    FILE *f;
-    time_t t = time(NULL);
-    struct tm tm;
-    memset(m, 0, sizeof *m);
-    m->online_cpus = sysconf(_SC_NPROCESSORS_ONLN);
-    m->configured_cpus = sysconf(_SC_NPROCESSORS_CONF);
-    m->have_un = uname(&m->un) == 0;
-    snprintf(m->cpu_model, sizeof m->cpu_model, "unknown");
-    f = fopen("/proc/cpuinfo", "r");
-    if (f) {
-        char line[512];
-        while (fgets(line, sizeof line, f)) {
-            char *colon = strchr(line, ':');
-            if (!strncmp(line, "model name", 10) && colon) {
-                char *s = colon + 1, *e;
-                while (*s == ' ' || *s == '\t') s++;
-                e = s + strlen(s);
-                while (e > s && (e[-1] == '\n' || e[-1] == ' ')) *--e = '\0';
-                snprintf(m->cpu_model, sizeof m->cpu_model, "%s", s);
-                break;
-            }
-        }
-        fclose(f);
-    }
-    m->have_load = read_loadavg(m->load_before);
-    if (gmtime_r(&t, &tm)) strftime(m->timestamp, sizeof m->timestamp, "%Y-%m-%dT%H:%M:%SZ", &tm);
-}
 
 /* ==== Main ============================================================================ */
 typedef struct sweep_point { run u; } sweep_point;
-
-static void command_line(char *buf, size_t n, int argc, char **argv)
-{
-    size_t used = 0;
-    int i;
-    buf[0] = '\0';
-    for (i = 0; i < argc && used + 1 < n; i++) {
-        int w = snprintf(buf + used, n - used, "%s%s", i ? " " : "", argv[i]);
-        if (w < 0) break;
-        used += (size_t)w;
-    }
-}
 
 static double spread(const run *u) { return u->med_total > 0 ? (u->max_total - u->min_total) / u->med_total : 0.0; }
 
@@ -719,10 +469,10 @@ static int write_sweep_plot(const options *o, const sweep_point *sw, int ns, int
         p1[i] = u->med_phase1;
         p2[i] = u->med_phase2;
         tot[i] = u->med_total;
-        res[i] = u->k ? pct((double)u->st.resumed, rays) : NAN;
-        mpart[i] = u->k ? pct((double)u->st.miss_after_partial, rays) : NAN;
-        mfull[i] = u->k ? pct((double)u->st.miss_after_full, rays) : NAN;
-        mall[i] = pct((double)u->st.misses, rays);
+        res[i] = u->k ? bench_pct((double)u->st.resumed, rays) : NAN;
+        mpart[i] = u->k ? bench_pct((double)u->st.miss_after_partial, rays) : NAN;
+        mfull[i] = u->k ? bench_pct((double)u->st.miss_after_full, rays) : NAN;
+        mall[i] = bench_pct((double)u->st.misses, rays);
     }
     snprintf(title, sizeof title, "Time vs k: %s %d^3, %d^2, %s, %d thread%s", o->dataset, o->size, o->image,
              sv->name, o->threads, o->threads == 1 ? "" : "s");
@@ -758,7 +508,7 @@ done:
 int main(int argc, char **argv)
 {
     options o;
-    machine mach;
+    bench_machine mach;
     isocast_generator_desc gd = ISOCAST_GENERATOR_DESC_INIT;
     isocast_index_desc xd = ISOCAST_INDEX_DESC_INIT;
     isocast_volume_info vi = ISOCAST_VOLUME_INFO_INIT;
@@ -781,8 +531,8 @@ int main(int argc, char **argv)
     rc = parse_options(argc, argv, &o);
     if (rc == 1) { usage(stdout); return 0; }
     if (rc < 0) return EXIT_USAGE;
-    command_line(cmd, sizeof cmd, argc, argv);
-    machine_info(&mach);
+    bench_command_line(cmd, sizeof cmd, argc, argv);
+    bench_machine_info(&mach);
 
     /* Views: the paper's six angles at Far (zoom 1) and/or Close (zoom 4). */
     for (i = 0; i < 2; i++) {
@@ -812,29 +562,29 @@ int main(int argc, char **argv)
     gd.generator = (isocast_generator)o.gen;
     gd.dims[0] = gd.dims[1] = gd.dims[2] = (uint32_t)o.size;
     gd.seed = (uint64_t)o.seed;
-    t0 = now_ms();
-    check(isocast_volume_generate(&vol, &gd), "isocast_volume_generate");
-    gen_ms = now_ms() - t0;
-    check(isocast_volume_get_info(vol, &vi), "isocast_volume_get_info");
+    t0 = bench_now_ms();
+    bench_check(isocast_volume_generate(&vol, &gd), "isocast_volume_generate");
+    gen_ms = bench_now_ms() - t0;
+    bench_check(isocast_volume_get_info(vol, &vi), "isocast_volume_get_info");
     xd.block_size = (uint32_t)o.block;
-    check(isocast_index_build(&idx, vol, &xd), "isocast_index_build");
-    check(isocast_index_get_info(idx, &xi), "isocast_index_get_info");
-    check(isocast_renderer_create(&r, idx), "isocast_renderer_create");
-    check(isocast_renderer_set_int(r, ISOCAST_PARAM_IMAGE_WIDTH, o.image), "set IMAGE_WIDTH");
-    check(isocast_renderer_set_int(r, ISOCAST_PARAM_IMAGE_HEIGHT, o.image), "set IMAGE_HEIGHT");
-    check(isocast_renderer_set_int(r, ISOCAST_PARAM_NUM_THREADS, o.threads), "set NUM_THREADS");
-    if (o.has_iso) check(isocast_renderer_set_double(r, ISOCAST_PARAM_ISOVALUE, o.iso), "set ISOVALUE");
-    if (o.packet) check(isocast_renderer_set_int(r, ISOCAST_PARAM_HYBRID_PACKET, o.packet), "set HYBRID_PACKET");
-    if (o.adaptive >= 0) check(isocast_renderer_set_int(r, ISOCAST_PARAM_HYBRID_ADAPTIVE, o.adaptive), "set HYBRID_ADAPTIVE");
+    bench_check(isocast_index_build(&idx, vol, &xd), "isocast_index_build");
+    bench_check(isocast_index_get_info(idx, &xi), "isocast_index_get_info");
+    bench_check(isocast_renderer_create(&r, idx), "isocast_renderer_create");
+    bench_check(isocast_renderer_set_int(r, ISOCAST_PARAM_IMAGE_WIDTH, o.image), "set IMAGE_WIDTH");
+    bench_check(isocast_renderer_set_int(r, ISOCAST_PARAM_IMAGE_HEIGHT, o.image), "set IMAGE_HEIGHT");
+    bench_check(isocast_renderer_set_int(r, ISOCAST_PARAM_NUM_THREADS, o.threads), "set NUM_THREADS");
+    if (o.has_iso) bench_check(isocast_renderer_set_double(r, ISOCAST_PARAM_ISOVALUE, o.iso), "set ISOVALUE");
+    if (o.packet) bench_check(isocast_renderer_set_int(r, ISOCAST_PARAM_HYBRID_PACKET, o.packet), "set HYBRID_PACKET");
+    if (o.adaptive >= 0) bench_check(isocast_renderer_set_int(r, ISOCAST_PARAM_HYBRID_ADAPTIVE, o.adaptive), "set HYBRID_ADAPTIVE");
     {
         int32_t v;
-        check(isocast_renderer_get_int(r, ISOCAST_PARAM_HYBRID_K, &v), "get HYBRID_K");
+        bench_check(isocast_renderer_get_int(r, ISOCAST_PARAM_HYBRID_K, &v), "get HYBRID_K");
         k_default = (int)v;
-        check(isocast_renderer_get_int(r, ISOCAST_PARAM_HYBRID_PACKET, &v), "get HYBRID_PACKET");
+        bench_check(isocast_renderer_get_int(r, ISOCAST_PARAM_HYBRID_PACKET, &v), "get HYBRID_PACKET");
         packet = (int)v;
-        check(isocast_renderer_get_int(r, ISOCAST_PARAM_HYBRID_ADAPTIVE, &v), "get HYBRID_ADAPTIVE");
+        bench_check(isocast_renderer_get_int(r, ISOCAST_PARAM_HYBRID_ADAPTIVE, &v), "get HYBRID_ADAPTIVE");
         adaptive = (int)v;
-        check(isocast_renderer_get_double(r, ISOCAST_PARAM_ISOVALUE, &iso), "get ISOVALUE");
+        bench_check(isocast_renderer_get_double(r, ISOCAST_PARAM_ISOVALUE, &iso), "get ISOVALUE");
     }
     if (!o.has_k) o.k = k_default;
     {   /* The second isovalue of the isovalue-change test: 2% of the range away. */
@@ -876,7 +626,7 @@ int main(int argc, char **argv)
             if (k > o.kmax) k = o.kmax;                 /* kmax is always swept */
         }
     }
-    mach.have_load = mach.have_load && read_loadavg(mach.load_after);
+    mach.have_load = mach.have_load && bench_read_loadavg(mach.load_after);
 
     /* Timing spread over the repeats, to flag a noisy machine. */
     for (i = 0; i < nviews; i++) {
@@ -896,27 +646,25 @@ int main(int argc, char **argv)
         if (s > worst) { worst = s; worst_i = -2 - i; worst_name = ""; }
     }
 
-    if (nspreads) spread_median = median_inplace(spreads, nspreads);
+    if (nspreads) spread_median = bench_median_inplace(spreads, nspreads);
 
     /* ---- Report ---- */
     if (o.markdown) {
-        md_fp = fopen(o.markdown, "w");
-        if (!md_fp) { fprintf(stderr, PROG ": cannot write %s\n", o.markdown); return 1; }
+        bench_md = fopen(o.markdown, "w");
+        if (!bench_md) { fprintf(stderr, PROG ": cannot write %s\n", o.markdown); return 1; }
     }
-    out("# isocast hybrid benchmark: %s %d^3, %dx%d image, %d thread%s\n\n", o.dataset, o.size, o.image, o.image,
+    bench_out("# isocast hybrid benchmark: %s %d^3, %dx%d image, %d thread%s\n\n", o.dataset, o.size, o.image, o.image,
         o.threads, o.threads == 1 ? "" : "s");
-    out("- command: `%s`\n", cmd);
-    out("- isocast %s; %s; %ld online CPUs", isocast_version_string(), mach.cpu_model, mach.online_cpus);
-    if (mach.have_un) out("; %s %s %s", mach.un.sysname, mach.un.release, mach.un.machine);
-    out("; %s\n", mach.timestamp);
-    if (mach.have_load)
-        out("- load average (1/5/15 min) before: %.2f %.2f %.2f, after: %.2f %.2f %.2f\n", mach.load_before[0],
-            mach.load_before[1], mach.load_before[2], mach.load_after[0], mach.load_after[1], mach.load_after[2]);
-    out("- volume: %s %ux%ux%u (seed %llu, generated in %.0f ms), isovalue %g; index: block %u, %llu blocks, "
+    bench_out("- command: `%s`\n", cmd);
+    bench_out("- isocast %s; %s; %ld online CPUs", isocast_version_string(), mach.cpu_model, mach.online_cpus);
+    if (mach.have_un) bench_out("; %s %s %s", mach.un.sysname, mach.un.release, mach.un.machine);
+    bench_out("; %s\n", mach.timestamp);
+    bench_out_loadavg(&mach);
+    bench_out("- volume: %s %ux%ux%u (seed %llu, generated in %.0f ms), isovalue %g; index: block %u, %llu blocks, "
         "%llu BONO nodes (depth %u), built in %.0f ms\n",
         o.dataset, vi.dims[0], vi.dims[1], vi.dims[2], o.seed, gen_ms, iso, xi.block_size,
         (unsigned long long)xi.num_blocks, (unsigned long long)xi.num_bono_nodes, xi.bono_depth, xi.build_ms);
-    out("- frames: median of %d after one warm-up; ms/frame is time_total_ms (render() to DONE); hybrid packet %d, "
+    bench_out("- frames: median of %d after one warm-up; ms/frame is time_total_ms (render() to DONE); hybrid packet %d, "
         "adaptive %s; rays cast counts rays that entered the volume's box\n\n",
         o.repeat, packet, adaptive ? "auto" : "off");
 
@@ -924,10 +672,10 @@ int main(int argc, char **argv)
         static const char *const head[13] = {"<view", "<mode", "traversal steps", "rays cast", "misses",
                                              "misses %", "cells tested", "hits", "ms/frame", "Phase I ms",
                                              "Phase I %", "steps std/hyb", "time std/hyb"};
-        table t;
+        bench_table t;
         int g;
-        out("## Standard vs hybrid (k = %d)\n\n", o.k);
-        tbl_init(&t, 13, head);
+        bench_out("## Standard vs hybrid (k = %d)\n\n", o.k);
+        bench_tbl_init(&t, 13, head, CELL);
         for (i = 0; i < nviews; i++) {
             const run *s = &std_runs[i], *h = &hyb_runs[i];
             compare_row(&t, views[i].name, s->mode, (double)s->st.traversal_steps, (double)s->st.rays_cast,
@@ -959,35 +707,35 @@ int main(int argc, char **argv)
             compare_row(&t, "", ISOCAST_MODE_HYBRID, mh.steps, mh.rays, mh.misses, mh.cells, mh.hits, mh.total,
                         mh.phase1, ms.steps, ms.total);
         }
-        tbl_print(&t);
-        out("Ratios are standard / hybrid (on the mean rows: of the means). Hits %s between the modes.\n\n",
+        bench_tbl_print(&t);
+        bench_out("Ratios are standard / hybrid (on the mean rows: of the means). Hits %s between the modes.\n\n",
             hits_ok ? "agree in every view" : "DIFFER in some views (see stderr)");
     }
 
     {
         static const char *const head[8] = {"<mode", "<view", "<isovalues", "set+render median ms", "min ms",
                                             "max ms", "frame ms (stats)", "hits"};
-        table t;
+        bench_table t;
         const iso_run *u2[2];
         int j;
         u2[0] = &iso_std;
         u2[1] = &iso_hyb;
-        out("## Isovalue change to frame done\n\n");
-        tbl_init(&t, 8, head);
+        bench_out("## Isovalue change to frame done\n\n");
+        bench_tbl_init(&t, 8, head, CELL);
         for (j = 0; j < 2; j++) {
-            tbl_row(&t);
-            if (u2[j]->k) tbl_set(&t, 0, "hybrid k=%d", u2[j]->k);
-            else tbl_set(&t, 0, "standard");
-            tbl_set(&t, 1, "%s", sv.name);
-            tbl_set(&t, 2, "%.4g <-> %.4g", u2[j]->iso_a, u2[j]->iso_b);
-            tbl_set(&t, 3, "%.1f", u2[j]->med_wall);
-            tbl_set(&t, 4, "%.1f", u2[j]->min_wall);
-            tbl_set(&t, 5, "%.1f", u2[j]->max_wall);
-            tbl_set(&t, 6, "%.1f", u2[j]->med_frame);
-            tbl_set(&t, 7, "%llu / %llu", (unsigned long long)u2[j]->hits_a, (unsigned long long)u2[j]->hits_b);
+            bench_tbl_row(&t);
+            if (u2[j]->k) bench_tbl_set(&t, 0, "hybrid k=%d", u2[j]->k);
+            else bench_tbl_set(&t, 0, "standard");
+            bench_tbl_set(&t, 1, "%s", sv.name);
+            bench_tbl_set(&t, 2, "%.4g <-> %.4g", u2[j]->iso_a, u2[j]->iso_b);
+            bench_tbl_set(&t, 3, "%.1f", u2[j]->med_wall);
+            bench_tbl_set(&t, 4, "%.1f", u2[j]->min_wall);
+            bench_tbl_set(&t, 5, "%.1f", u2[j]->max_wall);
+            bench_tbl_set(&t, 6, "%.1f", u2[j]->med_frame);
+            bench_tbl_set(&t, 7, "%llu / %llu", (unsigned long long)u2[j]->hits_a, (unsigned long long)u2[j]->hits_b);
         }
-        tbl_print(&t);
-        out("Each timed frame sets the other isovalue (isocast_renderer_set_double) and renders "
+        bench_tbl_print(&t);
+        bench_out("Each timed frame sets the other isovalue (isocast_renderer_set_double) and renders "
             "(isocast_renderer_render_sync); the index is never rebuilt.\n\n");
     }
 
@@ -995,34 +743,34 @@ int main(int argc, char **argv)
         static const char *const head[12] = {"k", "<mode", "Phase I ms", "schedule ms", "Phase II ms", "total ms",
                                              "traversal steps", "rays cast", "resumed %", "miss after partial %",
                                              "miss after full %", "misses %"};
-        table t;
-        out("## k sweep (view %s; Fig. 3-5)\n\n", sv.name);
-        tbl_init(&t, 12, head);
+        bench_table t;
+        bench_out("## k sweep (view %s; Fig. 3-5)\n\n", sv.name);
+        bench_tbl_init(&t, 12, head, CELL);
         for (i = 0; i < ns; i++) {
             const run *u = &sw[i].u;
             double rays = (double)u->st.rays_cast;
-            tbl_row(&t);
-            tbl_set(&t, 0, "%d%s", u->k, i == best ? " *" : "");
-            tbl_set(&t, 1, "%s", mode_name(u->mode));
-            tbl_set(&t, 2, "%.1f", u->med_phase1);
-            tbl_set(&t, 3, "%.2f", u->med_sched);
-            tbl_set(&t, 4, "%.1f", u->med_phase2);
-            tbl_set(&t, 5, "%.1f", u->med_total);
-            tbl_set(&t, 6, "%llu", (unsigned long long)u->st.traversal_steps);
-            tbl_set(&t, 7, "%llu", (unsigned long long)u->st.rays_cast);
+            bench_tbl_row(&t);
+            bench_tbl_set(&t, 0, "%d%s", u->k, i == best ? " *" : "");
+            bench_tbl_set(&t, 1, "%s", mode_name(u->mode));
+            bench_tbl_set(&t, 2, "%.1f", u->med_phase1);
+            bench_tbl_set(&t, 3, "%.2f", u->med_sched);
+            bench_tbl_set(&t, 4, "%.1f", u->med_phase2);
+            bench_tbl_set(&t, 5, "%.1f", u->med_total);
+            bench_tbl_set(&t, 6, "%llu", (unsigned long long)u->st.traversal_steps);
+            bench_tbl_set(&t, 7, "%llu", (unsigned long long)u->st.rays_cast);
             if (u->k) {
-                tbl_set(&t, 8, "%.2f", pct((double)u->st.resumed, rays));
-                tbl_set(&t, 9, "%.2f", pct((double)u->st.miss_after_partial, rays));
-                tbl_set(&t, 10, "%.2f", pct((double)u->st.miss_after_full, rays));
+                bench_tbl_set(&t, 8, "%.2f", bench_pct((double)u->st.resumed, rays));
+                bench_tbl_set(&t, 9, "%.2f", bench_pct((double)u->st.miss_after_partial, rays));
+                bench_tbl_set(&t, 10, "%.2f", bench_pct((double)u->st.miss_after_full, rays));
             } else {
-                tbl_set(&t, 8, "-");
-                tbl_set(&t, 9, "-");
-                tbl_set(&t, 10, "-");
+                bench_tbl_set(&t, 8, "-");
+                bench_tbl_set(&t, 9, "-");
+                bench_tbl_set(&t, 10, "-");
             }
-            tbl_set(&t, 11, "%.2f", pct((double)u->st.misses, rays));
+            bench_tbl_set(&t, 11, "%.2f", bench_pct((double)u->st.misses, rays));
         }
-        tbl_print(&t);
-        out("Percentages are of the rays cast at that k. Best k (lowest median total, marked *): **k = %d**, "
+        bench_tbl_print(&t);
+        bench_out("Percentages are of the rays cast at that k. Best k (lowest median total, marked *): **k = %d**, "
             "%.1f ms; the standard mode (k = 0) takes %.1f ms (%.2fx).\n\n",
             sw[best].u.k, sw[best].u.med_total, sw[0].u.med_total,
             sw[best].u.med_total > 0 ? sw[0].u.med_total / sw[best].u.med_total : 0.0);
@@ -1033,11 +781,11 @@ int main(int argc, char **argv)
         if (worst_i >= 0) snprintf(where, sizeof where, "%s %s", views[worst_i].name, worst_name);
         else if (worst_i <= -2) snprintf(where, sizeof where, "sweep k=%d", sw[-2 - worst_i].u.k);
         else snprintf(where, sizeof where, "-");
-        out("Timing spread (max - min) / median over the %d repeats: median %.1f%%, worst %.1f%% (%s).\n",
+        bench_out("Timing spread (max - min) / median over the %d repeats: median %.1f%%, worst %.1f%% (%s).\n",
             o.repeat, 100.0 * spread_median, 100.0 * worst, where);
     }
-    if (md_fp && fclose(md_fp) != 0) { fprintf(stderr, PROG ": error writing %s\n", o.markdown); return 1; }
-    md_fp = NULL;
+    if (bench_md && fclose(bench_md) != 0) { fprintf(stderr, PROG ": error writing %s\n", o.markdown); return 1; }
+    bench_md = NULL;
 
     if (o.plot) {
         if (write_sweep_plot(&o, sw, ns, best, &sv) != 0) return 1;
@@ -1049,30 +797,22 @@ int main(int argc, char **argv)
         jf = fopen(o.json, "w");
         if (!jf) { fprintf(stderr, PROG ": cannot write %s\n", o.json); return 1; }
         fprintf(jf, "{\n \"benchmark\": \"" PROG "\",\n \"isocast_version\": ");
-        json_str(jf, isocast_version_string());
+        bench_json_str(jf, isocast_version_string());
         fputs(",\n \"command\": ", jf);
-        json_str(jf, cmd);
+        bench_json_str(jf, cmd);
         fputs(",\n \"argv\": [", jf);
         for (i = 0; i < argc; i++) {
             if (i) fputs(", ", jf);
-            json_str(jf, argv[i]);
+            bench_json_str(jf, argv[i]);
         }
         fputs("],\n \"timestamp_utc\": ", jf);
-        json_str(jf, mach.timestamp);
-        fprintf(jf, ",\n \"machine\": {\"online_cpus\": %ld, \"configured_cpus\": %ld, \"cpu_model\": ",
-                mach.online_cpus, mach.configured_cpus);
-        json_str(jf, mach.cpu_model);
-        fputs(", \"sysname\": ", jf); json_str(jf, mach.have_un ? mach.un.sysname : "");
-        fputs(", \"release\": ", jf); json_str(jf, mach.have_un ? mach.un.release : "");
-        fputs(", \"arch\": ", jf); json_str(jf, mach.have_un ? mach.un.machine : "");
-        if (mach.have_load)
-            fprintf(jf, ", \"loadavg_before\": [%.2f, %.2f, %.2f], \"loadavg_after\": [%.2f, %.2f, %.2f]",
-                    mach.load_before[0], mach.load_before[1], mach.load_before[2], mach.load_after[0],
-                    mach.load_after[1], mach.load_after[2]);
-        fputs("},\n", jf);
+        bench_json_str(jf, mach.timestamp);
+        fputs(",\n \"machine\": ", jf);
+        bench_json_machine(jf, &mach);
+        fputs(",\n", jf);
         fprintf(jf, " \"settings\": {\"dataset\": \"%s\", \"size\": %d, \"seed\": %llu, \"isovalue\": ", o.dataset,
                 o.size, o.seed);
-        json_num(jf, iso);
+        bench_json_num(jf, iso);
         fprintf(jf, ", \"block\": %d, \"image\": %d, \"threads\": %d, \"views\": \"%s\", \"repeat\": %d, "
                     "\"warmup\": 1, \"k\": %d, \"k_default\": %d, \"packet\": %d, \"adaptive\": %d, \"sweep\": %s, "
                     "\"kmax\": %d, \"kstep\": %d, \"sweep_view\": ",
@@ -1082,16 +822,16 @@ int main(int argc, char **argv)
         fputs("},\n", jf);
         fprintf(jf, " \"volume\": {\"dims\": [%u, %u, %u], \"type\": %d, \"value_min\": ", vi.dims[0], vi.dims[1],
                 vi.dims[2], (int)vi.type);
-        json_num(jf, vi.value_min);
-        fputs(", \"value_max\": ", jf); json_num(jf, vi.value_max);
-        fputs(", \"suggested_isovalue\": ", jf); json_num(jf, vi.suggested_isovalue);
+        bench_json_num(jf, vi.value_min);
+        fputs(", \"value_max\": ", jf); bench_json_num(jf, vi.value_max);
+        fputs(", \"suggested_isovalue\": ", jf); bench_json_num(jf, vi.suggested_isovalue);
         fprintf(jf, ", \"sample_bytes\": %llu, \"generate_ms\": ", (unsigned long long)vi.sample_bytes);
-        json_ms(jf, gen_ms);
+        bench_json_ms(jf, gen_ms);
         fprintf(jf, "},\n \"index\": {\"block_size\": %u, \"blocks\": [%u, %u, %u], \"num_blocks\": %llu, "
                     "\"num_bono_nodes\": %llu, \"bono_depth\": %u, \"index_bytes\": %llu, \"build_ms\": ",
                 xi.block_size, xi.blocks[0], xi.blocks[1], xi.blocks[2], (unsigned long long)xi.num_blocks,
                 (unsigned long long)xi.num_bono_nodes, xi.bono_depth, (unsigned long long)xi.index_bytes);
-        json_ms(jf, xi.build_ms);
+        bench_json_ms(jf, xi.build_ms);
         fputs("},\n \"views\": [", jf);
         for (i = 0; i < nviews; i++) {
             const run *s = &std_runs[i], *h = &hyb_runs[i];
@@ -1102,9 +842,9 @@ int main(int argc, char **argv)
             fputs(",\n   \"hybrid\": ", jf);
             json_run(jf, h, "   ");
             fputs(",\n   \"ratio_steps\": ", jf);
-            json_num(jf, h->st.traversal_steps ? (double)s->st.traversal_steps / (double)h->st.traversal_steps : NAN);
+            bench_json_num(jf, h->st.traversal_steps ? (double)s->st.traversal_steps / (double)h->st.traversal_steps : NAN);
             fputs(", \"ratio_time\": ", jf);
-            json_num(jf, h->med_total > 0 ? s->med_total / h->med_total : NAN);
+            bench_json_num(jf, h->med_total > 0 ? s->med_total / h->med_total : NAN);
             fprintf(jf, ", \"hits_match\": %s}", s->st.hits == h->st.hits ? "true" : "false");
         }
         fputs("\n ],\n \"means\": [", jf);
@@ -1135,23 +875,23 @@ int main(int argc, char **argv)
                     for (q = 0; q < 2; q++) {
                         const mean_row *m = m2[q];
                         fprintf(jf, ",\n   \"%s\": {\"traversal_steps\": ", q ? "hybrid" : "standard");
-                        json_num(jf, m->steps);
-                        fputs(", \"rays_cast\": ", jf); json_num(jf, m->rays);
-                        fputs(", \"misses\": ", jf); json_num(jf, m->misses);
-                        fputs(", \"misses_pct\": ", jf); json_num(jf, pct(m->misses, m->rays));
-                        fputs(", \"cells_tested\": ", jf); json_num(jf, m->cells);
-                        fputs(", \"hits\": ", jf); json_num(jf, m->hits);
-                        fputs(", \"total_ms\": ", jf); json_ms(jf, m->total);
-                        fputs(", \"phase1_ms\": ", jf); json_ms(jf, m->phase1);
-                        fputs(", \"phase2_ms\": ", jf); json_ms(jf, m->phase2);
-                        fputs(", \"phase1_pct\": ", jf); json_num(jf, pct(m->phase1, m->total));
+                        bench_json_num(jf, m->steps);
+                        fputs(", \"rays_cast\": ", jf); bench_json_num(jf, m->rays);
+                        fputs(", \"misses\": ", jf); bench_json_num(jf, m->misses);
+                        fputs(", \"misses_pct\": ", jf); bench_json_num(jf, bench_pct(m->misses, m->rays));
+                        fputs(", \"cells_tested\": ", jf); bench_json_num(jf, m->cells);
+                        fputs(", \"hits\": ", jf); bench_json_num(jf, m->hits);
+                        fputs(", \"total_ms\": ", jf); bench_json_ms(jf, m->total);
+                        fputs(", \"phase1_ms\": ", jf); bench_json_ms(jf, m->phase1);
+                        fputs(", \"phase2_ms\": ", jf); bench_json_ms(jf, m->phase2);
+                        fputs(", \"phase1_pct\": ", jf); bench_json_num(jf, bench_pct(m->phase1, m->total));
                         fputc('}', jf);
                     }
                 }
                 fputs(",\n   \"ratio_steps\": ", jf);
-                json_num(jf, mh.steps > 0 ? ms.steps / mh.steps : NAN);
+                bench_json_num(jf, mh.steps > 0 ? ms.steps / mh.steps : NAN);
                 fputs(", \"ratio_time\": ", jf);
-                json_num(jf, mh.total > 0 ? ms.total / mh.total : NAN);
+                bench_json_num(jf, mh.total > 0 ? ms.total / mh.total : NAN);
                 fputc('}', jf);
             }
         }
@@ -1171,17 +911,17 @@ int main(int argc, char **argv)
                 json_run(jf, &sw[i].u, "  ");
             }
             fprintf(jf, "\n ], \"best_k\": %d, \"best_total_ms\": ", sw[best].u.k);
-            json_ms(jf, sw[best].u.med_total);
+            bench_json_ms(jf, sw[best].u.med_total);
             fputs(", \"standard_total_ms\": ", jf);
-            json_ms(jf, sw[0].u.med_total);
+            bench_json_ms(jf, sw[0].u.med_total);
             fputc('}', jf);
         } else {
             fputs("null", jf);
         }
         fputs(",\n \"timing_spread\": {\"median\": ", jf);
-        json_num(jf, spread_median);
+        bench_json_num(jf, spread_median);
         fputs(", \"worst\": ", jf);
-        json_num(jf, worst);
+        bench_json_num(jf, worst);
         fputs("}\n}\n", jf);
         if (fclose(jf) != 0) { fprintf(stderr, PROG ": error writing %s\n", o.json); return 1; }
         fprintf(stderr, PROG ": wrote %s\n", o.json);

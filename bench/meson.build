@@ -4,8 +4,14 @@ bench_plot = static_library('isocast_bench_plot', 'plot.c',
   dependencies: [png_dep, m_dep],
   install: false)
 
+# benchutil.c: the infrastructure the benchmark programs share (option parsing,
+# timing, medians, markdown tables, JSON helpers, the machine description).
+bench_util = static_library('isocast_bench_util', 'benchutil.c',
+  dependencies: [isocast_dep, m_dep],
+  install: false)
+
 isocast_bench_hybrid = executable('isocast-bench-hybrid', 'hybrid_bench.c',
-  link_with: bench_plot,
+  link_with: [bench_plot, bench_util],
   dependencies: [isocast_dep, png_dep, m_dep])
 
 # Benchmarks are run by hand (see docs/bench/); the one smoke test below only
@@ -20,6 +26,7 @@ test('bench-hybrid-smoke', isocast_bench_hybrid, suite: 'bench', timeout: 120,
 
 # Thread scaling per scheduler (the paper's section 6.6, Tables 10 and 11).
 isocast_bench_scaling = executable('isocast-bench-scaling', 'scaling_bench.c',
+  link_with: bench_util,
   dependencies: [isocast_dep, m_dep])
 
 test('bench-scaling-smoke', isocast_bench_scaling, suite: 'bench', timeout: 120,
@@ -55,7 +62,7 @@ bench_phantom = static_library('isocast_bench_phantom', 'phantom.c',
   dependencies: [isocast_dep, threads_dep, m_dep],
   install: false)
 isocast_bench_effects = executable('isocast-bench-effects', 'effects_bench.c',
-  link_with: bench_phantom,
+  link_with: [bench_phantom, bench_util],
   dependencies: [isocast_dep, threads_dep, m_dep])
 test('bench-effects-smoke', isocast_bench_effects, suite: 'bench', timeout: 120,
   args: ['--size', '24', '--image', '48', '--repeat', '1',

@@ -31,13 +31,13 @@
  * 2 bad usage. */
 #include <isocast/isocast.h>
 
+#include "benchutil.h"
+
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
-#include <sys/utsname.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -47,6 +47,8 @@
 #define MAX_VIEWS 12
 #define MAX_IMAGES 8
 #define MAX_THREADS 256
+
+const char bench_prog[] = PROG;
 
 /* ==== Options ================================================================ */
 typedef struct name_value { const char *name; int value; } name_value;
@@ -90,52 +92,18 @@ static void usage(FILE *f)
         "and the standard mode (dynamic 16x16 tiles) for reference.\n");
 }
 
-#if defined(__GNUC__)
-static int usage_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-#endif
-static int usage_error(const char *fmt, ...)
-{
-    va_list ap;
-    fprintf(stderr, PROG ": ");
-    va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
-    va_end(ap);
-    fprintf(stderr, "\n(see " PROG " --help)\n");
-    return -1;
-}
-
-static int parse_int(const char *opt, const char *a, long lo, long hi, int *out)
-{
-    char *end;
-    long v;
-    v = strtol(a, &end, 10);
-    if (end == a || *end || v < lo || v > hi)
-        return usage_error("%s: '%s' is not an integer in %ld..%ld", opt, a, lo, hi);
-    *out = (int)v;
-    return 0;
-}
-
-static int parse_double(const char *opt, const char *a, double *out)
-{
-    char *end;
-    double v = strtod(a, &end);
-    if (end == a || *end || !isfinite(v)) return usage_error("%s: '%s' is not a finite number", opt, a);
-    *out = v;
-    return 0;
-}
-
 static int parse_images(const char *a, options *o)
 {
     char buf[256], *p, *save = NULL;
-    if (strlen(a) >= sizeof buf) return usage_error("--images: list too long");
+    if (strlen(a) >= sizeof buf) return bench_usage_error("--images: list too long");
     snprintf(buf, sizeof buf, "%s", a);
     o->nimages = 0;
     for (p = strtok_r(buf, ",", &save); p; p = strtok_r(NULL, ",", &save)) {
-        if (o->nimages == MAX_IMAGES) return usage_error("--images: at most %d sizes", MAX_IMAGES);
-        if (parse_int("--images", p, 8, 16384, &o->images[o->nimages])) return -1;
+        if (o->nimages == MAX_IMAGES) return bench_usage_error("--images: at most %d sizes", MAX_IMAGES);
+        if (bench_parse_int("--images", p, 8, 16384, &o->images[o->nimages])) return -1;
         o->nimages++;
     }
-    if (!o->nimages) return usage_error("--images: '%s' names no size", a);
+    if (!o->nimages) return bench_usage_error("--images: '%s' names no size", a);
     return 0;
 }
 
@@ -160,10 +128,10 @@ static int parse_options(int argc, char **argv, options *o)
         char name[32];
         size_t len;
         if (!strcmp(arg, "-h") || !strcmp(arg, "--help")) return 1;
-        if (strncmp(arg, "--", 2) != 0) return usage_error("unexpected argument '%s'", arg);
+        if (strncmp(arg, "--", 2) != 0) return bench_usage_error("unexpected argument '%s'", arg);
         eq = strchr(arg, '=');
         len = eq ? (size_t)(eq - arg) : strlen(arg);
-        if (len >= sizeof name) return usage_error("unknown option '%s'", arg);
+        if (len >= sizeof name) return bench_usage_error("unknown option '%s'", arg);
         memcpy(name, arg, len);
         name[len] = '\0';
         {
@@ -172,71 +140,58 @@ static int parse_options(int argc, char **argv, options *o)
                                                 "--markdown", "--json", NULL};
             const char *const *kn;
             for (kn = known; *kn && strcmp(*kn, name) != 0; kn++) {}
-            if (!*kn) return usage_error("unknown option '%s'", name);
+            if (!*kn) return bench_usage_error("unknown option '%s'", name);
         }
         if (eq) val = eq + 1;
         else if (i + 1 < argc) val = argv[++i];
-        else return usage_error("%s needs a value", name);
+        else return bench_usage_error("%s needs a value", name);
         if (!strcmp(name, "--dataset")) {
             const name_value *g;
             for (g = gen_names; g->name && strcmp(g->name, val) != 0; g++) {}
-            if (!g->name) return usage_error("--dataset: unknown dataset '%s' (ml|sphere|torus|nested|turbulence)", val);
+            if (!g->name) return bench_usage_error("--dataset: unknown dataset '%s' (ml|sphere|torus|nested|turbulence)", val);
             o->dataset = g->name;
             o->gen = g->value;
         } else if (!strcmp(name, "--size")) {
-            if (parse_int(name, val, 2, 4096, &o->size)) return -1;
+            if (bench_parse_int(name, val, 2, 4096, &o->size)) return -1;
         } else if (!strcmp(name, "--seed")) {
             char *end;
             o->seed = strtoull(val, &end, 10);
-            if (end == val || *end || *val == '-') return usage_error("--seed: '%s' is not an unsigned integer", val);
+            if (end == val || *end || *val == '-') return bench_usage_error("--seed: '%s' is not an unsigned integer", val);
         } else if (!strcmp(name, "--iso")) {
-            if (parse_double(name, val, &o->iso)) return -1;
+            if (bench_parse_double(name, val, &o->iso)) return -1;
             o->has_iso = 1;
         } else if (!strcmp(name, "--block")) {
-            if (parse_int(name, val, 4, 8, &o->block) || (o->block != 4 && o->block != 8))
-                return usage_error("--block: 4 or 8");
+            if (bench_parse_int(name, val, 4, 8, &o->block) || (o->block != 4 && o->block != 8))
+                return bench_usage_error("--block: 4 or 8");
         } else if (!strcmp(name, "--threads-max")) {
-            if (parse_int(name, val, 1, MAX_THREADS, &o->threads_max)) return -1;
+            if (bench_parse_int(name, val, 1, MAX_THREADS, &o->threads_max)) return -1;
         } else if (!strcmp(name, "--images")) {
             if (parse_images(val, o)) return -1;
         } else if (!strcmp(name, "--views")) {
             if (!strcmp(val, "far")) o->views = VIEWS_FAR;
             else if (!strcmp(val, "close")) o->views = VIEWS_CLOSE;
             else if (!strcmp(val, "both")) o->views = VIEWS_BOTH;
-            else return usage_error("--views: far, close or both");
+            else return bench_usage_error("--views: far, close or both");
         } else if (!strcmp(name, "--repeat")) {
-            if (parse_int(name, val, 1, MAX_REPEAT, &o->repeat)) return -1;
+            if (bench_parse_int(name, val, 1, MAX_REPEAT, &o->repeat)) return -1;
         } else if (!strcmp(name, "--markdown")) {
             o->markdown = val;
         } else if (!strcmp(name, "--json")) {
             o->json = val;
         } else {
-            return usage_error("unknown option '%s'", name);
+            return bench_usage_error("unknown option '%s'", name);
         }
     }
     return 0;
 }
 
 /* ==== Library calls ============================================================ */
-static void check(isocast_status st, const char *what)
-{
-    if (st == ISOCAST_OK) return;
-    fprintf(stderr, PROG ": %s failed: %s: %s\n", what, isocast_status_name(st), isocast_last_error_message());
-    exit(1);
-}
 
 static void *xcalloc(size_t n, size_t size)
 {
     void *p = calloc(n ? n : 1, size ? size : 1);
     if (!p) { fprintf(stderr, PROG ": out of memory\n"); exit(1); }
     return p;
-}
-
-static double now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
 /* ==== Schedulers ================================================================ */
@@ -276,21 +231,6 @@ typedef struct meas {
     double cpu_util;             /* cpu_ms / (wall_ms x threads): the share of the threads' time on a CPU */
 } meas;
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
-static double median(const double *v, int n)
-{
-    double s[MAX_REPEAT];
-    memcpy(s, v, (size_t)n * sizeof *s);
-    qsort(s, (size_t)n, sizeof *s, cmp_double);
-    return 0.5 * (s[(n - 1) / 2] + s[n / 2]);
-}
-
-static double pct(double part, double whole) { return whole > 0.0 ? 100.0 * part / whole : 0.0; }
 
 /* Population sigma / mean x 100% of n values; NaN when the mean is 0. */
 static double cv_pct(const double *v, int n)
@@ -306,11 +246,11 @@ static double cv_pct(const double *v, int n)
 
 static void configure(isocast_renderer *r, const config *c, int threads, const view *v)
 {
-    check(isocast_renderer_set_int(r, ISOCAST_PARAM_RENDER_MODE, c->mode), "set RENDER_MODE");
-    check(isocast_renderer_set_int(r, ISOCAST_PARAM_SCHEDULE, c->schedule), "set SCHEDULE");
-    check(isocast_renderer_set_int(r, ISOCAST_PARAM_TILE_SIZE, c->tile), "set TILE_SIZE");
-    check(isocast_renderer_set_int(r, ISOCAST_PARAM_NUM_THREADS, threads), "set NUM_THREADS");
-    check(isocast_renderer_set_orbit(r, v->phi, v->theta, v->zoom), "isocast_renderer_set_orbit");
+    bench_check(isocast_renderer_set_int(r, ISOCAST_PARAM_RENDER_MODE, c->mode), "set RENDER_MODE");
+    bench_check(isocast_renderer_set_int(r, ISOCAST_PARAM_SCHEDULE, c->schedule), "set SCHEDULE");
+    bench_check(isocast_renderer_set_int(r, ISOCAST_PARAM_TILE_SIZE, c->tile), "set TILE_SIZE");
+    bench_check(isocast_renderer_set_int(r, ISOCAST_PARAM_NUM_THREADS, threads), "set NUM_THREADS");
+    bench_check(isocast_renderer_set_orbit(r, v->phi, v->theta, v->zoom), "isocast_renderer_set_orbit");
 }
 
 static double cpu_time_ms(void)
@@ -322,9 +262,9 @@ static double cpu_time_ms(void)
 
 static void frame(isocast_renderer *r, isocast_frame_stats *st)
 {
-    check(isocast_renderer_render_sync(r, NULL, NULL), "isocast_renderer_render_sync");
+    bench_check(isocast_renderer_render_sync(r, NULL, NULL), "isocast_renderer_render_sync");
     st->size = sizeof *st;
-    check(isocast_renderer_get_stats(r, st), "isocast_renderer_get_stats");
+    bench_check(isocast_renderer_get_stats(r, st), "isocast_renderer_get_stats");
 }
 
 static void measure(isocast_renderer *r, const view *v, const config *c, int threads, int repeat, int keep_threads,
@@ -345,7 +285,7 @@ static void measure(isocast_renderer *r, const view *v, const config *c, int thr
     configure(r, c, threads, v);
     frame(r, &st);                                   /* warm-up */
     cpu0 = cpu_time_ms();
-    wall0 = now_ms();
+    wall0 = bench_now_ms();
     for (i = 0; i < repeat; i++) {
         frame(r, &sts[i]);
         if (sts[i].num_threads != (uint32_t)threads) {
@@ -359,19 +299,19 @@ static void measure(isocast_renderer *r, const view *v, const config *c, int thr
         for (j = 0; keep_threads && j < threads; j++) {
             isocast_thread_stats *t = &tsf[(size_t)i * (size_t)threads + (size_t)j];
             t->size = sizeof *t;
-            check(isocast_renderer_get_thread_stats(r, (uint32_t)j, t), "isocast_renderer_get_thread_stats");
+            bench_check(isocast_renderer_get_thread_stats(r, (uint32_t)j, t), "isocast_renderer_get_thread_stats");
         }
     }
-    m->wall_ms = now_ms() - wall0;
+    m->wall_ms = bench_now_ms() - wall0;
     m->cpu_ms = cpu_time_ms() - cpu0;
     m->cpu_util = m->wall_ms > 0 ? m->cpu_ms / (m->wall_ms * threads) : NAN;
-    m->med_total = median(m->total, repeat);
-    m->med_phase1 = median(m->phase1, repeat);
-    m->med_sched = median(m->sched, repeat);
-    m->med_phase2 = median(m->phase2, repeat);
+    m->med_total = bench_median(m->total, repeat);
+    m->med_phase1 = bench_median(m->phase1, repeat);
+    m->med_sched = bench_median(m->sched, repeat);
+    m->med_phase2 = bench_median(m->phase2, repeat);
     /* The median frame: the one whose total is the (lower) median. */
     memcpy(sorted, m->total, (size_t)repeat * sizeof *sorted);
-    qsort(sorted, (size_t)repeat, sizeof *sorted, cmp_double);
+    qsort(sorted, (size_t)repeat, sizeof *sorted, bench_cmp_double);
     med = sorted[(repeat - 1) / 2];
     m->median_frame = 0;
     for (i = 0; i < repeat; i++)
@@ -388,148 +328,21 @@ static void measure(isocast_renderer *r, const view *v, const config *c, int thr
 }
 
 /* ==== Report: stdout + the markdown file ========================================== */
-static FILE *md_fp;
-
-#if defined(__GNUC__)
-static void out(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-#endif
-static void out(const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    vfprintf(stdout, fmt, ap);
-    va_end(ap);
-    if (md_fp) {
-        va_start(ap, fmt);
-        vfprintf(md_fp, fmt, ap);
-        va_end(ap);
-    }
-}
 
 /* An aligned markdown table: header names starting with '<' are left-aligned
  * text columns, the others right-aligned numbers. */
 #define CELL 40
-#define MAX_COLS 16
-typedef struct table {
-    int    ncols, nrows, cap;
-    const char *head[MAX_COLS];
-    char (*cells)[MAX_COLS][CELL];
-} table;
-
-static void tbl_init(table *t, int ncols, const char *const *head)
-{
-    int i;
-    memset(t, 0, sizeof *t);
-    t->ncols = ncols;
-    for (i = 0; i < ncols; i++) t->head[i] = head[i];
-}
-
-static void tbl_row(table *t)
-{
-    if (t->nrows == t->cap) {
-        int cap = t->cap ? 2 * t->cap : 16;
-        void *c = realloc(t->cells, (size_t)cap * sizeof *t->cells);
-        if (!c) { fprintf(stderr, PROG ": out of memory\n"); exit(1); }
-        t->cells = (char (*)[MAX_COLS][CELL])c;
-        t->cap = cap;
-    }
-    memset(t->cells[t->nrows], 0, sizeof t->cells[t->nrows]);
-    t->nrows++;
-}
-
-#if defined(__GNUC__)
-static void tbl_set(table *t, int col, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-#endif
-static void tbl_set(table *t, int col, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(t->cells[t->nrows - 1][col], CELL, fmt, ap);
-    va_end(ap);
-}
 
 /* A number, or "-" when it is not finite. */
-static void tbl_num(table *t, int col, const char *fmt, double v)
+static void tbl_num(bench_table *t, int col, const char *fmt, double v)
 {
     char buf[CELL];
-    if (!isfinite(v)) { tbl_set(t, col, "-"); return; }
+    if (!isfinite(v)) { bench_tbl_set(t, col, "-"); return; }
     snprintf(buf, sizeof buf, fmt, v);   /* fmt is one of this file's literals */
-    tbl_set(t, col, "%s", buf);
-}
-
-static void tbl_print(table *t)
-{
-    int w[MAX_COLS], c, r, i;
-    for (c = 0; c < t->ncols; c++) {
-        const char *h = t->head[c] + (t->head[c][0] == '<');
-        w[c] = (int)strlen(h) > 3 ? (int)strlen(h) : 3;
-        for (r = 0; r < t->nrows; r++)
-            if ((int)strlen(t->cells[r][c]) > w[c]) w[c] = (int)strlen(t->cells[r][c]);
-    }
-    out("|");
-    for (c = 0; c < t->ncols; c++) {
-        int left = t->head[c][0] == '<';
-        out(left ? " %-*s |" : " %*s |", w[c], t->head[c] + left);
-    }
-    out("\n|");
-    for (c = 0; c < t->ncols; c++) {
-        int left = t->head[c][0] == '<';
-        out(" ");
-        for (i = 0; i < w[c] - 1; i++) out("-");
-        out(left ? "- |" : ": |");
-    }
-    out("\n");
-    for (r = 0; r < t->nrows; r++) {
-        out("|");
-        for (c = 0; c < t->ncols; c++) {
-            int left = t->head[c][0] == '<';
-            out(left ? " %-*s |" : " %*s |", w[c], t->cells[r][c]);
-        }
-        out("\n");
-    }
-    out("\n");
-    free(t->cells);
-    t->cells = NULL;
-    t->nrows = t->cap = 0;
+    bench_tbl_set(t, col, "%s", buf);
 }
 
 /* ==== JSON ======================================================================== */
-static void json_str(FILE *f, const char *s)
-{
-    fputc('"', f);
-    for (; s && *s; s++) {
-        unsigned char c = (unsigned char)*s;
-        if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
-        else if (c == '\n') fputs("\\n", f);
-        else if (c == '\t') fputs("\\t", f);
-        else if (c < 0x20) fprintf(f, "\\u%04x", c);
-        else fputc(c, f);
-    }
-    fputc('"', f);
-}
-
-static void json_num(FILE *f, double v)
-{
-    if (isfinite(v)) fprintf(f, "%.6g", v);
-    else fputs("null", f);
-}
-
-static void json_ms(FILE *f, double v)
-{
-    if (isfinite(v)) fprintf(f, "%.4f", v);
-    else fputs("null", f);
-}
-
-static void json_array(FILE *f, const double *v, int n)
-{
-    int i;
-    fputc('[', f);
-    for (i = 0; i < n; i++) {
-        if (i) fputs(", ", f);
-        json_ms(f, v[i]);
-    }
-    fputc(']', f);
-}
 
 static void json_stats(FILE *f, const isocast_frame_stats *s)
 {
@@ -546,10 +359,10 @@ static void json_stats(FILE *f, const isocast_frame_stats *s)
             (unsigned long long)s->lists_full, (unsigned long long)s->miss_after_partial,
             (unsigned long long)s->miss_after_full, (unsigned long long)s->resumed,
             (unsigned long long)s->evaluations);
-    fputs("\"time_phase1_ms\": ", f); json_ms(f, s->time_phase1_ms);
-    fputs(", \"time_schedule_ms\": ", f); json_ms(f, s->time_schedule_ms);
-    fputs(", \"time_phase2_ms\": ", f); json_ms(f, s->time_phase2_ms);
-    fputs(", \"time_total_ms\": ", f); json_ms(f, s->time_total_ms);
+    fputs("\"time_phase1_ms\": ", f); bench_json_ms(f, s->time_phase1_ms);
+    fputs(", \"time_schedule_ms\": ", f); bench_json_ms(f, s->time_schedule_ms);
+    fputs(", \"time_phase2_ms\": ", f); bench_json_ms(f, s->time_phase2_ms);
+    fputs(", \"time_total_ms\": ", f); bench_json_ms(f, s->time_total_ms);
     fputc('}', f);
 }
 
@@ -560,9 +373,9 @@ static void json_thread(FILE *f, uint32_t i, const isocast_thread_stats *t)
             i, (unsigned long long)t->rays_cast, (unsigned long long)t->traversal_steps,
             (unsigned long long)t->cells_tested, (unsigned long long)t->hits,
             (unsigned long long)t->blocks_projected, (unsigned long long)t->tasks);
-    json_ms(f, t->time_phase1_ms);
+    bench_json_ms(f, t->time_phase1_ms);
     fputs(", \"time_phase2_ms\": ", f);
-    json_ms(f, t->time_phase2_ms);
+    bench_json_ms(f, t->time_phase2_ms);
     fputc('}', f);
 }
 
@@ -572,22 +385,22 @@ static void json_meas(FILE *f, const meas *m, const char *indent)
     int i;
     fprintf(f, "{\"threads\": %d, \"repeat\": %d, \"median_frame\": %d, \"fps\": ", m->threads, m->n,
             m->median_frame);
-    json_num(f, m->med_total > 0 ? 1000.0 / m->med_total : NAN);
-    fputs(", \"median_total_ms\": ", f); json_ms(f, m->med_total);
-    fputs(", \"median_phase1_ms\": ", f); json_ms(f, m->med_phase1);
-    fputs(", \"median_schedule_ms\": ", f); json_ms(f, m->med_sched);
-    fputs(", \"median_phase2_ms\": ", f); json_ms(f, m->med_phase2);
-    fputs(", \"min_total_ms\": ", f); json_ms(f, m->min_total);
-    fputs(", \"max_total_ms\": ", f); json_ms(f, m->max_total);
-    fprintf(f, ",\n%s \"samples_total_ms\": ", indent); json_array(f, m->total, m->n);
-    fputs(", \"samples_phase1_ms\": ", f); json_array(f, m->phase1, m->n);
-    fprintf(f, ",\n%s \"samples_schedule_ms\": ", indent); json_array(f, m->sched, m->n);
-    fputs(", \"samples_phase2_ms\": ", f); json_array(f, m->phase2, m->n);
-    fputs(", \"cpu_ms\": ", f); json_ms(f, m->cpu_ms);
-    fputs(", \"wall_ms\": ", f); json_ms(f, m->wall_ms);
-    fputs(", \"cpu_util\": ", f); json_num(f, m->cpu_util);
-    fprintf(f, ",\n%s \"misses_pct\": ", indent); json_num(f, pct((double)m->st.misses, rays));
-    fputs(", \"phase1_pct\": ", f); json_num(f, pct(m->med_phase1, m->med_total));
+    bench_json_num(f, m->med_total > 0 ? 1000.0 / m->med_total : NAN);
+    fputs(", \"median_total_ms\": ", f); bench_json_ms(f, m->med_total);
+    fputs(", \"median_phase1_ms\": ", f); bench_json_ms(f, m->med_phase1);
+    fputs(", \"median_schedule_ms\": ", f); bench_json_ms(f, m->med_sched);
+    fputs(", \"median_phase2_ms\": ", f); bench_json_ms(f, m->med_phase2);
+    fputs(", \"min_total_ms\": ", f); bench_json_ms(f, m->min_total);
+    fputs(", \"max_total_ms\": ", f); bench_json_ms(f, m->max_total);
+    fprintf(f, ",\n%s \"samples_total_ms\": ", indent); bench_json_array(f, m->total, m->n);
+    fputs(", \"samples_phase1_ms\": ", f); bench_json_array(f, m->phase1, m->n);
+    fprintf(f, ",\n%s \"samples_schedule_ms\": ", indent); bench_json_array(f, m->sched, m->n);
+    fputs(", \"samples_phase2_ms\": ", f); bench_json_array(f, m->phase2, m->n);
+    fputs(", \"cpu_ms\": ", f); bench_json_ms(f, m->cpu_ms);
+    fputs(", \"wall_ms\": ", f); bench_json_ms(f, m->wall_ms);
+    fputs(", \"cpu_util\": ", f); bench_json_num(f, m->cpu_util);
+    fprintf(f, ",\n%s \"misses_pct\": ", indent); bench_json_num(f, bench_pct((double)m->st.misses, rays));
+    fputs(", \"phase1_pct\": ", f); bench_json_num(f, bench_pct(m->med_phase1, m->med_total));
     fprintf(f, ",\n%s \"stats\": ", indent);
     json_stats(f, &m->st);
     if (m->ts) {
@@ -604,74 +417,13 @@ static void json_meas(FILE *f, const meas *m, const char *indent)
 static void json_view(FILE *f, const view *v)
 {
     fputs("{\"name\": ", f);
-    json_str(f, v->name);
+    bench_json_str(f, v->name);
     fputs(", \"group\": ", f);
-    json_str(f, v->group);
+    bench_json_str(f, v->group);
     fprintf(f, ", \"phi\": %g, \"theta\": %g, \"zoom\": %g}", v->phi, v->theta, v->zoom);
 }
 
 /* ==== Machine ======================================================================= */
-typedef struct machine {
-    long online_cpus, configured_cpus;
-    char cpu_model[128];
-    struct utsname un;
-    int have_un;
-    double load_before[3], load_after[3];
-    int have_load;
-    char timestamp[32];
-} machine;
-
-static int read_loadavg(double l[3])
-{
-    FILE *f = fopen("/proc/loadavg", "r");
-    int n;
-    if (!f) return 0;
-    n = fscanf(f, "%lf %lf %lf", &l[0], &l[1], &l[2]);
-    fclose(f);
-    return n == 3;
-}
-
-static void machine_info(machine *m)
-{
-    FILE *f;
-    time_t t = time(NULL);
-    struct tm tm;
-    memset(m, 0, sizeof *m);
-    m->online_cpus = sysconf(_SC_NPROCESSORS_ONLN);
-    m->configured_cpus = sysconf(_SC_NPROCESSORS_CONF);
-    m->have_un = uname(&m->un) == 0;
-    snprintf(m->cpu_model, sizeof m->cpu_model, "unknown");
-    f = fopen("/proc/cpuinfo", "r");
-    if (f) {
-        char line[512];
-        while (fgets(line, sizeof line, f)) {
-            char *colon = strchr(line, ':');
-            if (!strncmp(line, "model name", 10) && colon) {
-                char *s = colon + 1, *e;
-                while (*s == ' ' || *s == '\t') s++;
-                e = s + strlen(s);
-                while (e > s && (e[-1] == '\n' || e[-1] == ' ')) *--e = '\0';
-                snprintf(m->cpu_model, sizeof m->cpu_model, "%s", s);
-                break;
-            }
-        }
-        fclose(f);
-    }
-    m->have_load = read_loadavg(m->load_before);
-    if (gmtime_r(&t, &tm)) strftime(m->timestamp, sizeof m->timestamp, "%Y-%m-%dT%H:%M:%SZ", &tm);
-}
-
-static void command_line(char *buf, size_t n, int argc, char **argv)
-{
-    size_t used = 0;
-    int i;
-    buf[0] = '\0';
-    for (i = 0; i < argc && used + 1 < n; i++) {
-        int w = snprintf(buf + used, n - used, "%s%s", i ? " " : "", argv[i]);
-        if (w < 0) break;
-        used += (size_t)w;
-    }
-}
 
 /* ==== Aggregates ===================================================================== */
 /* The whole result set: meas[((img * nviews + v) * NCFG + c) * tmax + (t - 1)]. */
@@ -718,7 +470,7 @@ static void group_mean(const results *R, int img, int c, int t, int g, gmean *ou
         out->ms += m->med_total;
         out->phase1_ms += m->med_phase1;
         out->phase2_ms += m->med_phase2;
-        out->misses_pct += pct((double)m->st.misses, (double)m->st.rays_cast);
+        out->misses_pct += bench_pct((double)m->st.misses, (double)m->st.rays_cast);
         out->steps += (double)m->st.traversal_steps;
         out->rays += (double)m->st.rays_cast;
         out->cpu_util += m->cpu_util;
@@ -816,7 +568,7 @@ static void json_fields(FILE *f, const double *v)
     fputc('{', f);
     for (i = 0; i < NF; i++) {
         fprintf(f, "%s\"%s\": ", i ? ", " : "", field_names[i]);
-        json_num(f, v[i]);
+        bench_json_num(f, v[i]);
     }
     fputc('}', f);
 }
@@ -825,7 +577,7 @@ static void json_fields(FILE *f, const double *v)
 int main(int argc, char **argv)
 {
     options o;
-    machine mach;
+    bench_machine mach;
     isocast_generator_desc gd = ISOCAST_GENERATOR_DESC_INIT;
     isocast_index_desc xd = ISOCAST_INDEX_DESC_INIT;
     isocast_volume_info vi = ISOCAST_VOLUME_INFO_INIT;
@@ -846,8 +598,8 @@ int main(int argc, char **argv)
     rc = parse_options(argc, argv, &o);
     if (rc == 1) { usage(stdout); return 0; }
     if (rc < 0) return EXIT_USAGE;
-    command_line(cmd, sizeof cmd, argc, argv);
-    machine_info(&mach);
+    bench_command_line(cmd, sizeof cmd, argc, argv);
+    bench_machine_info(&mach);
 
     /* Views: the paper's six angles at Far (zoom 1) and/or Close (zoom 4). */
     for (i = 0; i < 2; i++) {
@@ -870,24 +622,24 @@ int main(int argc, char **argv)
     gd.generator = (isocast_generator)o.gen;
     gd.dims[0] = gd.dims[1] = gd.dims[2] = (uint32_t)o.size;
     gd.seed = (uint64_t)o.seed;
-    t0 = now_ms();
-    check(isocast_volume_generate(&vol, &gd), "isocast_volume_generate");
-    gen_ms = now_ms() - t0;
-    check(isocast_volume_get_info(vol, &vi), "isocast_volume_get_info");
+    t0 = bench_now_ms();
+    bench_check(isocast_volume_generate(&vol, &gd), "isocast_volume_generate");
+    gen_ms = bench_now_ms() - t0;
+    bench_check(isocast_volume_get_info(vol, &vi), "isocast_volume_get_info");
     xd.block_size = (uint32_t)o.block;
-    check(isocast_index_build(&idx, vol, &xd), "isocast_index_build");
-    check(isocast_index_get_info(idx, &xi), "isocast_index_get_info");
-    check(isocast_renderer_create(&r, idx), "isocast_renderer_create");
-    if (o.has_iso) check(isocast_renderer_set_double(r, ISOCAST_PARAM_ISOVALUE, o.iso), "set ISOVALUE");
+    bench_check(isocast_index_build(&idx, vol, &xd), "isocast_index_build");
+    bench_check(isocast_index_get_info(idx, &xi), "isocast_index_get_info");
+    bench_check(isocast_renderer_create(&r, idx), "isocast_renderer_create");
+    if (o.has_iso) bench_check(isocast_renderer_set_double(r, ISOCAST_PARAM_ISOVALUE, o.iso), "set ISOVALUE");
     {
         int32_t val;
-        check(isocast_renderer_get_int(r, ISOCAST_PARAM_HYBRID_K, &val), "get HYBRID_K");
+        bench_check(isocast_renderer_get_int(r, ISOCAST_PARAM_HYBRID_K, &val), "get HYBRID_K");
         k = (int)val;
-        check(isocast_renderer_get_int(r, ISOCAST_PARAM_HYBRID_PACKET, &val), "get HYBRID_PACKET");
+        bench_check(isocast_renderer_get_int(r, ISOCAST_PARAM_HYBRID_PACKET, &val), "get HYBRID_PACKET");
         packet = (int)val;
-        check(isocast_renderer_get_int(r, ISOCAST_PARAM_HYBRID_ADAPTIVE, &val), "get HYBRID_ADAPTIVE");
+        bench_check(isocast_renderer_get_int(r, ISOCAST_PARAM_HYBRID_ADAPTIVE, &val), "get HYBRID_ADAPTIVE");
         adaptive = (int)val;
-        check(isocast_renderer_get_double(r, ISOCAST_PARAM_ISOVALUE, &iso), "get ISOVALUE");
+        bench_check(isocast_renderer_get_double(r, ISOCAST_PARAM_ISOVALUE, &iso), "get ISOVALUE");
     }
 
     /* Measure: image -> view -> scheduler -> threads 1..N, so that a
@@ -898,10 +650,10 @@ int main(int argc, char **argv)
     R.views = views;
     nmeas = (size_t)o.nimages * (size_t)nviews * NCFG * (size_t)o.threads_max;
     R.m = (meas *)xcalloc(nmeas, sizeof *R.m);
-    t_start = now_ms();
+    t_start = bench_now_ms();
     for (img = 0; img < o.nimages; img++) {
-        check(isocast_renderer_set_int(r, ISOCAST_PARAM_IMAGE_WIDTH, o.images[img]), "set IMAGE_WIDTH");
-        check(isocast_renderer_set_int(r, ISOCAST_PARAM_IMAGE_HEIGHT, o.images[img]), "set IMAGE_HEIGHT");
+        bench_check(isocast_renderer_set_int(r, ISOCAST_PARAM_IMAGE_WIDTH, o.images[img]), "set IMAGE_WIDTH");
+        bench_check(isocast_renderer_set_int(r, ISOCAST_PARAM_IMAGE_HEIGHT, o.images[img]), "set IMAGE_HEIGHT");
         for (v = 0; v < nviews; v++) {
             fprintf(stderr, PROG ": %d^2 [%d/%d] %s:", o.images[img], v + 1, nviews, views[v].name);
             for (c = 0; c < NCFG; c++) {
@@ -921,8 +673,8 @@ int main(int argc, char **argv)
             fprintf(stderr, " ms\n");
         }
     }
-    fprintf(stderr, PROG ": measured in %.0f s\n", (now_ms() - t_start) / 1000.0);
-    mach.have_load = mach.have_load && read_loadavg(mach.load_after);
+    fprintf(stderr, PROG ": measured in %.0f s\n", (bench_now_ms() - t_start) / 1000.0);
+    mach.have_load = mach.have_load && bench_read_loadavg(mach.load_after);
 
     /* Timing spread over the repeats, to flag a noisy machine. */
     spreads = (double *)xcalloc(nmeas, sizeof *spreads);
@@ -940,7 +692,7 @@ int main(int argc, char **argv)
                     }
                 }
     if (nspreads) {
-        qsort(spreads, nspreads, sizeof *spreads, cmp_double);
+        qsort(spreads, nspreads, sizeof *spreads, bench_cmp_double);
         spread_median = 0.5 * (spreads[(nspreads - 1) / 2] + spreads[nspreads / 2]);
     }
     free(spreads);
@@ -949,35 +701,33 @@ int main(int argc, char **argv)
 
     /* ---- Report ---- */
     if (o.markdown) {
-        md_fp = fopen(o.markdown, "w");
-        if (!md_fp) { fprintf(stderr, PROG ": cannot write %s\n", o.markdown); return 1; }
+        bench_md = fopen(o.markdown, "w");
+        if (!bench_md) { fprintf(stderr, PROG ": cannot write %s\n", o.markdown); return 1; }
     }
-    out("# isocast scaling benchmark: %s %d^3, 1..%d threads\n\n", o.dataset, o.size, o.threads_max);
-    out("- command: `%s`\n", cmd);
-    out("- isocast %s; %s; %ld online CPUs", isocast_version_string(), mach.cpu_model, mach.online_cpus);
-    if (mach.have_un) out("; %s %s %s", mach.un.sysname, mach.un.release, mach.un.machine);
-    out("; %s\n", mach.timestamp);
-    if (mach.have_load)
-        out("- load average (1/5/15 min) before: %.2f %.2f %.2f, after: %.2f %.2f %.2f\n", mach.load_before[0],
-            mach.load_before[1], mach.load_before[2], mach.load_after[0], mach.load_after[1], mach.load_after[2]);
-    out("- volume: %s %ux%ux%u (seed %llu, generated in %.0f ms), isovalue %g; index: block %u, %llu blocks, "
+    bench_out("# isocast scaling benchmark: %s %d^3, 1..%d threads\n\n", o.dataset, o.size, o.threads_max);
+    bench_out("- command: `%s`\n", cmd);
+    bench_out("- isocast %s; %s; %ld online CPUs", isocast_version_string(), mach.cpu_model, mach.online_cpus);
+    if (mach.have_un) bench_out("; %s %s %s", mach.un.sysname, mach.un.release, mach.un.machine);
+    bench_out("; %s\n", mach.timestamp);
+    bench_out_loadavg(&mach);
+    bench_out("- volume: %s %ux%ux%u (seed %llu, generated in %.0f ms), isovalue %g; index: block %u, %llu blocks, "
         "%llu BONO nodes (depth %u), built in %.0f ms\n",
         o.dataset, vi.dims[0], vi.dims[1], vi.dims[2], o.seed, gen_ms, iso, xi.block_size,
         (unsigned long long)xi.num_blocks, (unsigned long long)xi.num_bono_nodes, xi.bono_depth, xi.build_ms);
-    out("- frames: median of %d after one warm-up; fps = 1000 / median time_total_ms (render() to DONE), "
+    bench_out("- frames: median of %d after one warm-up; fps = 1000 / median time_total_ms (render() to DONE), "
         "averaged over the views of a group; efficiency = fps(N) / (N x fps(1)) of the same scheduler; "
         "hybrid k %d, packet %d, adaptive %s\n",
         o.repeat, k, packet, adaptive ? "auto" : "off");
-    out("- schedulers: **groups** = the paper's weighted W/2, W/4, ... groups of Z-ordered 8x8 tiles; "
+    bench_out("- schedulers: **groups** = the paper's weighted W/2, W/4, ... groups of Z-ordered 8x8 tiles; "
         "**static** = %d equal contiguous bands of 8x8-tile rows; **dynamic16** = one 16x16 tile at a time; "
         "**standard** = the standard mode (one ray per pixel, dynamic 16x16 tiles)\n\n", o.threads_max);
 
     for (img = 0; img < o.nimages; img++) {
-        const char *head[MAX_COLS];
+        const char *head[BENCH_MAX_COLS];
         static const char *const fps_h[3] = {"far fps", "close fps", "all fps"};
         static const char *const eff_h[3] = {"far eff %", "close eff %", "all eff %"};
         static const char *const ms_h[3] = {"far ms", "close ms", "all ms"};
-        table tb;
+        bench_table tb;
         int nc = 0, q;
         head[nc++] = "<scheduler";
         head[nc++] = "threads";
@@ -989,15 +739,15 @@ int main(int argc, char **argv)
         head[nc++] = "Phase I %";
         head[nc++] = "misses %";
         head[nc++] = "CPU %";
-        out("## Frame rate and parallel efficiency, %dx%d (Table 10)\n\n", o.images[img], o.images[img]);
-        tbl_init(&tb, nc, head);
+        bench_out("## Frame rate and parallel efficiency, %dx%d (Table 10)\n\n", o.images[img], o.images[img]);
+        bench_tbl_init(&tb, nc, head, CELL);
         for (c = 0; c < NCFG; c++)
             for (t = 1; t <= o.threads_max; t++) {
                 gmean gm;
                 int col = 0, gl = groups_present[ngroups_present - 1];
-                tbl_row(&tb);
-                tbl_set(&tb, col++, "%s", t == 1 ? cfgs[c].label : "");
-                tbl_set(&tb, col++, "%d", t);
+                bench_tbl_row(&tb);
+                bench_tbl_set(&tb, col++, "%s", t == 1 ? cfgs[c].label : "");
+                bench_tbl_set(&tb, col++, "%d", t);
                 for (q = 0; q < ngroups_present; q++) {
                     group_mean(&R, img, c, t, groups_present[q], &gm);
                     tbl_num(&tb, col++, "%.2f", gm.fps);
@@ -1008,14 +758,14 @@ int main(int argc, char **argv)
                     tbl_num(&tb, col++, "%.1f", gm.ms);
                 }
                 group_mean(&R, img, c, t, gl, &gm);
-                if (cfgs[c].mode == ISOCAST_MODE_HYBRID) tbl_num(&tb, col++, "%.1f", pct(gm.phase1_ms, gm.ms));
-                else tbl_set(&tb, col++, "-");
+                if (cfgs[c].mode == ISOCAST_MODE_HYBRID) tbl_num(&tb, col++, "%.1f", bench_pct(gm.phase1_ms, gm.ms));
+                else bench_tbl_set(&tb, col++, "-");
                 tbl_num(&tb, col++, "%.1f", gm.misses_pct);
                 tbl_num(&tb, col++, "%.0f", 100.0 * gm.cpu_util);
             }
-        tbl_print(&tb);
+        bench_tbl_print(&tb);
     }
-    out("Phase I %%, misses %% (of the rays cast) and CPU %% are over the %s views. CPU %% = process CPU time / "
+    bench_out("Phase I %%, misses %% (of the rays cast) and CPU %% are over the %s views. CPU %% = process CPU time / "
         "(wall time x threads) over the timed frames: below 100%% the threads were waiting for a core (other "
         "load on the machine) or idle at the frame's barriers.\n\n",
         group_names[groups_present[ngroups_present - 1]]);
@@ -1024,31 +774,31 @@ int main(int argc, char **argv)
         static const char *const head[9] = {"<scheduler", "image", "far eff %", "close eff %", "all eff %",
                                             "Phase II sigma/mean % far", "Phase II sigma/mean % close",
                                             "total sigma/mean % far", "total sigma/mean % close"};
-        table tb;
-        out("## Summary at %d threads: parallel efficiency and Phase II balance\n\n", o.threads_max);
-        tbl_init(&tb, 9, head);
+        bench_table tb;
+        bench_out("## Summary at %d threads: parallel efficiency and Phase II balance\n\n", o.threads_max);
+        bench_tbl_init(&tb, 9, head, CELL);
         for (c = 0; c < NCFG; c++)
             for (img = 0; img < o.nimages; img++) {
-                tbl_row(&tb);
-                tbl_set(&tb, 0, "%s", img == 0 ? cfgs[c].name : "");
-                tbl_set(&tb, 1, "%d^2", o.images[img]);
+                bench_tbl_row(&tb);
+                bench_tbl_set(&tb, 0, "%s", img == 0 ? cfgs[c].name : "");
+                bench_tbl_set(&tb, 1, "%d^2", o.images[img]);
                 for (g = 0; g < 3; g++) {
                     gmean gm;
-                    if (!group_count(&R, g) || (g == 2 && o.views != VIEWS_BOTH)) { tbl_set(&tb, 2 + g, "-"); continue; }
+                    if (!group_count(&R, g) || (g == 2 && o.views != VIEWS_BOTH)) { bench_tbl_set(&tb, 2 + g, "-"); continue; }
                     group_mean(&R, img, c, o.threads_max, g, &gm);
                     tbl_num(&tb, 2 + g, "%.1f", 100.0 * gm.efficiency);
                 }
                 for (g = 0; g < 2; g++) {
                     ttable tt;
-                    if (!group_count(&R, g)) { tbl_set(&tb, 5 + g, "-"); tbl_set(&tb, 7 + g, "-"); continue; }
+                    if (!group_count(&R, g)) { bench_tbl_set(&tb, 5 + g, "-"); bench_tbl_set(&tb, 7 + g, "-"); continue; }
                     thread_table(&R, img, c, g, &tt);
                     tbl_num(&tb, 5 + g, "%.2f", tt.cvv[F_P2]);
                     tbl_num(&tb, 7 + g, "%.2f", tt.cvv[F_TOT]);
                     free(tt.val);
                 }
             }
-        tbl_print(&tb);
-        out("sigma/mean here is the mean over the views of each view's per-thread sigma/mean (population "
+        bench_tbl_print(&tb);
+        bench_out("sigma/mean here is the mean over the views of each view's per-thread sigma/mean (population "
             "sigma; median frame). Efficiency = fps(%d) / (%d x fps(1)) of the group's mean fps.\n\n",
             o.threads_max, o.threads_max);
     }
@@ -1058,9 +808,9 @@ int main(int argc, char **argv)
                                              "cells tested", "hits", "blocks projected", "tasks", "Phase I ms",
                                              "Phase II ms", "total ms"};
         static const char *const fmt[NF] = {"%.0f", "%.0f", "%.0f", "%.0f", "%.0f", "%.1f", "%.1f", "%.1f", "%.1f"};
-        table tb;
-        out("## Per-thread work at %d threads, %dx%d (Table 11)\n\n", o.threads_max, o.images[img], o.images[img]);
-        tbl_init(&tb, 12, head);
+        bench_table tb;
+        bench_out("## Per-thread work at %d threads, %dx%d (Table 11)\n\n", o.threads_max, o.images[img], o.images[img]);
+        bench_tbl_init(&tb, 12, head, CELL);
         for (c = 0; c < NCFG; c++)
             for (g = 0; g < 2; g++) {
                 ttable tt;
@@ -1068,87 +818,79 @@ int main(int argc, char **argv)
                 if (!group_count(&R, g)) continue;
                 thread_table(&R, img, c, g, &tt);
                 for (j = 0; j < tt.threads; j++) {
-                    tbl_row(&tb);
-                    tbl_set(&tb, 0, "%s", j == 0 && g == groups_present[0] ? cfgs[c].name : "");
-                    tbl_set(&tb, 1, "%s", j == 0 ? group_names[g] : "");
-                    tbl_set(&tb, 2, "%d", j);
+                    bench_tbl_row(&tb);
+                    bench_tbl_set(&tb, 0, "%s", j == 0 && g == groups_present[0] ? cfgs[c].name : "");
+                    bench_tbl_set(&tb, 1, "%s", j == 0 ? group_names[g] : "");
+                    bench_tbl_set(&tb, 2, "%d", j);
                     for (f = 0; f < NF; f++) tbl_num(&tb, 3 + f, fmt[f], tt.val[j * NF + f]);
                 }
-                tbl_row(&tb);
-                tbl_set(&tb, 2, "sigma/mean %%");
+                bench_tbl_row(&tb);
+                bench_tbl_set(&tb, 2, "sigma/mean %%");
                 for (f = 0; f < NF; f++) tbl_num(&tb, 3 + f, "%.2f", tt.cv[f]);
-                tbl_row(&tb);
-                tbl_set(&tb, 2, "per view: sigma/mean %%");
+                bench_tbl_row(&tb);
+                bench_tbl_set(&tb, 2, "per view: sigma/mean %%");
                 for (f = 0; f < NF; f++) tbl_num(&tb, 3 + f, "%.2f", tt.cvv[f]);
                 free(tt.val);
             }
-        tbl_print(&tb);
+        bench_tbl_print(&tb);
     }
-    out("Per thread: the median frame's counters and busy times (Phase II includes shading), averaged over "
+    bench_out("Per thread: the median frame's counters and busy times (Phase II includes shading), averaged over "
         "the group's views; total = Phase I + Phase II busy time of the thread. \"sigma/mean %%\" is across "
         "the threads of those means, \"per view\" the mean over the views of each view's sigma/mean.\n\n");
 
     for (img = 0; img < o.nimages; img++) {
         static const char *const head[9] = {"<view", "<scheduler", "ms 1 thread", "ms N threads", "fps 1",
                                             "fps N", "speedup", "eff %", "hits"};
-        table tb;
+        bench_table tb;
         const int tm = o.threads_max;
-        out("## Per view, %dx%d (N = %d)\n\n", o.images[img], o.images[img], tm);
-        tbl_init(&tb, 9, head);
+        bench_out("## Per view, %dx%d (N = %d)\n\n", o.images[img], o.images[img], tm);
+        bench_tbl_init(&tb, 9, head, CELL);
         for (v = 0; v < nviews; v++)
             for (c = 0; c < NCFG; c++) {
                 const meas *m1 = at(&R, img, v, c, 1), *mn = at(&R, img, v, c, tm);
                 double f1 = m1->med_total > 0 ? 1000.0 / m1->med_total : NAN;
                 double fn = mn->med_total > 0 ? 1000.0 / mn->med_total : NAN;
-                tbl_row(&tb);
-                tbl_set(&tb, 0, "%s", c == 0 ? views[v].name : "");
-                tbl_set(&tb, 1, "%s", cfgs[c].name);
+                bench_tbl_row(&tb);
+                bench_tbl_set(&tb, 0, "%s", c == 0 ? views[v].name : "");
+                bench_tbl_set(&tb, 1, "%s", cfgs[c].name);
                 tbl_num(&tb, 2, "%.1f", m1->med_total);
                 tbl_num(&tb, 3, "%.1f", mn->med_total);
                 tbl_num(&tb, 4, "%.2f", f1);
                 tbl_num(&tb, 5, "%.2f", fn);
                 tbl_num(&tb, 6, "%.2f", fn / f1);
                 tbl_num(&tb, 7, "%.1f", 100.0 * fn / (tm * f1));
-                tbl_set(&tb, 8, "%llu", (unsigned long long)mn->st.hits);
+                bench_tbl_set(&tb, 8, "%llu", (unsigned long long)mn->st.hits);
             }
-        tbl_print(&tb);
+        bench_tbl_print(&tb);
     }
-    out("Hits %s.\n", hits_mismatch ? "DIFFER between schedulers or thread counts in some runs (see stderr)"
+    bench_out("Hits %s.\n", hits_mismatch ? "DIFFER between schedulers or thread counts in some runs (see stderr)"
                                     : "agree across every scheduler and thread count in every view");
-    out("Timing spread (max - min) / median over the %d repeats: median %.1f%%, worst %.1f%% (%s).\n", o.repeat,
+    bench_out("Timing spread (max - min) / median over the %d repeats: median %.1f%%, worst %.1f%% (%s).\n", o.repeat,
         100.0 * spread_median, 100.0 * worst, worst_where);
-    if (md_fp && fclose(md_fp) != 0) { fprintf(stderr, PROG ": error writing %s\n", o.markdown); return 1; }
-    md_fp = NULL;
+    if (bench_md && fclose(bench_md) != 0) { fprintf(stderr, PROG ": error writing %s\n", o.markdown); return 1; }
+    bench_md = NULL;
 
     /* ---- JSON ---- */
     if (o.json) {
         jf = fopen(o.json, "w");
         if (!jf) { fprintf(stderr, PROG ": cannot write %s\n", o.json); return 1; }
         fprintf(jf, "{\n \"benchmark\": \"" PROG "\",\n \"isocast_version\": ");
-        json_str(jf, isocast_version_string());
+        bench_json_str(jf, isocast_version_string());
         fputs(",\n \"command\": ", jf);
-        json_str(jf, cmd);
+        bench_json_str(jf, cmd);
         fputs(",\n \"argv\": [", jf);
         for (i = 0; i < argc; i++) {
             if (i) fputs(", ", jf);
-            json_str(jf, argv[i]);
+            bench_json_str(jf, argv[i]);
         }
         fputs("],\n \"timestamp_utc\": ", jf);
-        json_str(jf, mach.timestamp);
-        fprintf(jf, ",\n \"machine\": {\"online_cpus\": %ld, \"configured_cpus\": %ld, \"cpu_model\": ",
-                mach.online_cpus, mach.configured_cpus);
-        json_str(jf, mach.cpu_model);
-        fputs(", \"sysname\": ", jf); json_str(jf, mach.have_un ? mach.un.sysname : "");
-        fputs(", \"release\": ", jf); json_str(jf, mach.have_un ? mach.un.release : "");
-        fputs(", \"arch\": ", jf); json_str(jf, mach.have_un ? mach.un.machine : "");
-        if (mach.have_load)
-            fprintf(jf, ", \"loadavg_before\": [%.2f, %.2f, %.2f], \"loadavg_after\": [%.2f, %.2f, %.2f]",
-                    mach.load_before[0], mach.load_before[1], mach.load_before[2], mach.load_after[0],
-                    mach.load_after[1], mach.load_after[2]);
-        fputs("},\n", jf);
+        bench_json_str(jf, mach.timestamp);
+        fputs(",\n \"machine\": ", jf);
+        bench_json_machine(jf, &mach);
+        fputs(",\n", jf);
         fprintf(jf, " \"settings\": {\"dataset\": \"%s\", \"size\": %d, \"seed\": %llu, \"isovalue\": ", o.dataset,
                 o.size, o.seed);
-        json_num(jf, iso);
+        bench_json_num(jf, iso);
         fprintf(jf, ", \"block\": %d, \"threads_max\": %d, \"images\": [", o.block, o.threads_max);
         for (img = 0; img < o.nimages; img++) fprintf(jf, "%s%d", img ? ", " : "", o.images[img]);
         fprintf(jf, "], \"views\": \"%s\", \"repeat\": %d, \"warmup\": 1, \"k\": %d, \"packet\": %d, "
@@ -1157,20 +899,20 @@ int main(int argc, char **argv)
                 adaptive);
         fprintf(jf, " \"volume\": {\"dims\": [%u, %u, %u], \"type\": %d, \"value_min\": ", vi.dims[0], vi.dims[1],
                 vi.dims[2], (int)vi.type);
-        json_num(jf, vi.value_min);
-        fputs(", \"value_max\": ", jf); json_num(jf, vi.value_max);
-        fputs(", \"suggested_isovalue\": ", jf); json_num(jf, vi.suggested_isovalue);
+        bench_json_num(jf, vi.value_min);
+        fputs(", \"value_max\": ", jf); bench_json_num(jf, vi.value_max);
+        fputs(", \"suggested_isovalue\": ", jf); bench_json_num(jf, vi.suggested_isovalue);
         fprintf(jf, ", \"sample_bytes\": %llu, \"generate_ms\": ", (unsigned long long)vi.sample_bytes);
-        json_ms(jf, gen_ms);
+        bench_json_ms(jf, gen_ms);
         fprintf(jf, "},\n \"index\": {\"block_size\": %u, \"blocks\": [%u, %u, %u], \"num_blocks\": %llu, "
                     "\"num_bono_nodes\": %llu, \"bono_depth\": %u, \"index_bytes\": %llu, \"build_ms\": ",
                 xi.block_size, xi.blocks[0], xi.blocks[1], xi.blocks[2], (unsigned long long)xi.num_blocks,
                 (unsigned long long)xi.num_bono_nodes, xi.bono_depth, (unsigned long long)xi.index_bytes);
-        json_ms(jf, xi.build_ms);
+        bench_json_ms(jf, xi.build_ms);
         fputs("},\n \"schedulers\": [", jf);
         for (c = 0; c < NCFG; c++) {
             fprintf(jf, "%s\n  {\"name\": \"%s\", \"label\": ", c ? "," : "", cfgs[c].name);
-            json_str(jf, cfgs[c].label);
+            bench_json_str(jf, cfgs[c].label);
             fprintf(jf, ", \"render_mode\": \"%s\", \"schedule\": \"%s\", \"tile_size\": %d}",
                     cfgs[c].mode == ISOCAST_MODE_HYBRID ? "hybrid" : "standard",
                     cfgs[c].mode == ISOCAST_MODE_HYBRID ? schedule_name(cfgs[c].schedule) : "dynamic",
@@ -1194,17 +936,17 @@ int main(int argc, char **argv)
                         group_mean(&R, img, c, t, groups_present[q], &gm);
                         fprintf(jf, "%s{\"group\": \"%s\", \"views\": %d, \"fps\": ", q ? ", " : "",
                                 group_names[groups_present[q]], gm.views);
-                        json_num(jf, gm.fps);
-                        fputs(", \"ms\": ", jf); json_ms(jf, gm.ms);
-                        fputs(", \"speedup\": ", jf); json_num(jf, gm.speedup);
-                        fputs(", \"efficiency\": ", jf); json_num(jf, gm.efficiency);
-                        fputs(", \"phase1_ms\": ", jf); json_ms(jf, gm.phase1_ms);
-                        fputs(", \"phase2_ms\": ", jf); json_ms(jf, gm.phase2_ms);
-                        fputs(", \"phase1_pct\": ", jf); json_num(jf, pct(gm.phase1_ms, gm.ms));
-                        fputs(", \"misses_pct\": ", jf); json_num(jf, gm.misses_pct);
-                        fputs(", \"traversal_steps\": ", jf); json_num(jf, gm.steps);
-                        fputs(", \"rays_cast\": ", jf); json_num(jf, gm.rays);
-                        fputs(", \"cpu_util\": ", jf); json_num(jf, gm.cpu_util);
+                        bench_json_num(jf, gm.fps);
+                        fputs(", \"ms\": ", jf); bench_json_ms(jf, gm.ms);
+                        fputs(", \"speedup\": ", jf); bench_json_num(jf, gm.speedup);
+                        fputs(", \"efficiency\": ", jf); bench_json_num(jf, gm.efficiency);
+                        fputs(", \"phase1_ms\": ", jf); bench_json_ms(jf, gm.phase1_ms);
+                        fputs(", \"phase2_ms\": ", jf); bench_json_ms(jf, gm.phase2_ms);
+                        fputs(", \"phase1_pct\": ", jf); bench_json_num(jf, bench_pct(gm.phase1_ms, gm.ms));
+                        fputs(", \"misses_pct\": ", jf); bench_json_num(jf, gm.misses_pct);
+                        fputs(", \"traversal_steps\": ", jf); bench_json_num(jf, gm.steps);
+                        fputs(", \"rays_cast\": ", jf); bench_json_num(jf, gm.rays);
+                        fputs(", \"cpu_util\": ", jf); bench_json_num(jf, gm.cpu_util);
                         fputc('}', jf);
                     }
                     fputs("],\n     \"views\": [", jf);
@@ -1213,9 +955,9 @@ int main(int argc, char **argv)
                         double f1 = m1->med_total > 0 ? 1000.0 / m1->med_total : NAN;
                         double fn = m->med_total > 0 ? 1000.0 / m->med_total : NAN;
                         fprintf(jf, "%s\n      {\"view\": ", v ? "," : "");
-                        json_str(jf, views[v].name);
+                        bench_json_str(jf, views[v].name);
                         fputs(", \"efficiency\": ", jf);
-                        json_num(jf, fn / (t * f1));
+                        bench_json_num(jf, fn / (t * f1));
                         fputs(",\n       \"run\": ", jf);
                         json_meas(jf, m, "       ");
                         fputc('}', jf);
@@ -1250,11 +992,11 @@ int main(int argc, char **argv)
             fputs("]}", jf);
         }
         fprintf(jf, "\n ],\n \"hits_mismatches\": %d,\n \"timing_spread\": {\"median\": ", hits_mismatch);
-        json_num(jf, spread_median);
+        bench_json_num(jf, spread_median);
         fputs(", \"worst\": ", jf);
-        json_num(jf, worst);
+        bench_json_num(jf, worst);
         fputs(", \"worst_at\": ", jf);
-        json_str(jf, worst_where);
+        bench_json_str(jf, worst_where);
         fputs("}\n}\n", jf);
         if (fclose(jf) != 0) { fprintf(stderr, PROG ": error writing %s\n", o.json); return 1; }
         fprintf(stderr, PROG ": wrote %s\n", o.json);
