@@ -104,7 +104,7 @@ static void default_settings(settings *s, const isocast_index *x)
     if (v->suggested_iso == v->suggested_iso) s->iso = v->suggested_iso;
     else if (v->vmin == v->vmin) s->iso = 0.5 * (v->vmin + v->vmax);
     s->width = s->height = 512;
-    s->mode = ISOCAST_MODE_STANDARD;
+    s->mode = ISOCAST_MODE_HYBRID;       /* measured faster everywhere: docs/performance.md */
     s->channels = ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_COLOR) | ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_DEPTH);
     s->tile = 0;
     s->k = 16;
@@ -691,6 +691,12 @@ static isocast_status run_frame(isocast_renderer *r)
         }
         if (cancelled(r))
             st = isocast__fail(ISOCAST_ERR_CANCELLED, "frame %llu was cancelled", (unsigned long long)r->current_id);
+        else if (r->last_progress_tiles < r->tiles_total) {
+            /* the throttled events may have missed the end (thread 0 may even
+             * have had no tile): a finished frame always reports 100% once */
+            r->last_progress_tiles = r->tiles_total;
+            emit(r, ISOCAST_FRAME_PROGRESS, ISOCAST_OK);
+        }
         collect_stats(r, threads);
         r->stats.time_total_ms = isocast__now_ms() - r->t_render;
     }

@@ -792,7 +792,7 @@ static void param_defaults_and_round_trips(void **state)
     assert_ok(isocast_renderer_get_int(s.r, ISOCAST_PARAM_HYBRID_ADAPTIVE, &iv)); assert_int_equal(iv, 1);
     assert_ok(isocast_renderer_get_int(s.r, ISOCAST_PARAM_TILE_CURVE, &iv));    assert_int_equal(iv, ISOCAST_CURVE_MORTON);
     assert_ok(isocast_renderer_get_int(s.r, ISOCAST_PARAM_SCHEDULE, &iv));      assert_int_equal(iv, ISOCAST_SCHEDULE_GROUPS);
-    assert_ok(isocast_renderer_get_int(s.r, ISOCAST_PARAM_RENDER_MODE, &iv));   assert_int_equal(iv, ISOCAST_MODE_STANDARD);
+    assert_ok(isocast_renderer_get_int(s.r, ISOCAST_PARAM_RENDER_MODE, &iv));   assert_int_equal(iv, ISOCAST_MODE_HYBRID);
     assert_ok(isocast_renderer_get_double(s.r, ISOCAST_PARAM_CAMERA_FOVY, &dv)); assert_true(fabs(dv - 30.0) < 1e-9);
     assert_ok(isocast_renderer_get_float(s.r, ISOCAST_PARAM_AMBIENT, &fv));     assert_true(fv == 0.1f);
     assert_ok(isocast_renderer_get_double(s.r, ISOCAST_PARAM_ISOVALUE, &dv));   assert_true(dv == 0.0); /* sphere's suggestion */

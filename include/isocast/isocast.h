@@ -304,7 +304,9 @@ typedef enum isocast_param {
     ISOCAST_PARAM_IMAGE_WIDTH       = 2,  /* int, pixels, 1..16384, default 512     */
     ISOCAST_PARAM_IMAGE_HEIGHT      = 3,  /* int, pixels, 1..16384, default 512     */
     ISOCAST_PARAM_NUM_THREADS       = 4,  /* int, 0 = online CPUs (default), <= 256 */
-    ISOCAST_PARAM_RENDER_MODE       = 5,  /* int, isocast_render_mode              */
+    ISOCAST_PARAM_RENDER_MODE       = 5,  /* int, isocast_render_mode; default HYBRID
+                                             (faster in every measured scene, the
+                                             same hits as STANDARD)                */
     ISOCAST_PARAM_CHANNELS          = 6,  /* int, bitmask of isocast_channel_bit;
                                              default COLOR | DEPTH                 */
     ISOCAST_PARAM_TILE_SIZE         = 7,  /* int, 8 or 16; 0 = the mode's default
@@ -580,8 +582,11 @@ typedef struct isocast_frame_info {
 typedef int (*isocast_frame_fn)(const isocast_frame_info *info, void *user_data);
 
 /* Starts a frame and returns at once.  On ISOCAST_OK, fn (may be NULL)
- * receives zero or more PROGRESS events and then exactly one DONE event,
- * possibly before this call returns; on an error return fn is never called.
+ * receives PROGRESS events and then exactly one DONE event, possibly before
+ * this call returns; a frame that completes reports progress 1 at least once
+ * before DONE (a cancelled one may report none).  On an error return fn is
+ * never called.  isocast_renderer_wait returns only after the DONE callback
+ * has returned and the frame has dropped its own reference to the renderer.
  * Inside fn you may call isocast_renderer_cancel, the getters and the read
  * functions; isocast_renderer_wait from fn fails with INVALID_OPERATION.
  * Errors: INVALID_ARGUMENT, INVALID_OPERATION (a frame is in flight),

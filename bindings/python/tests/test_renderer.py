@@ -204,7 +204,7 @@ def test_stats_and_thread_stats(renderer):
     renderer.render()
     s = renderer.stats()
     assert s["frame_id"] == 1 and (s["width"], s["height"]) == (W, H)
-    assert s["num_threads"] == 2 and s["render_mode"] is RenderMode.STANDARD
+    assert s["num_threads"] == 2 and s["render_mode"] is RenderMode.HYBRID
     assert s["hits"] + s["misses"] == s["rays_cast"] > 0
     assert s["time_total_ms"] >= s["time_phase2_ms"] >= 0
     assert "size" not in s and set(s) >= {"evaluations", "lists_full", "resumed"}
@@ -272,6 +272,7 @@ def test_wait_timeout_then_cancel(renderer):
 # ---- callbacks -------------------------------------------------------------------------
 def test_callback_progress_and_done(renderer):
     r = configure(renderer, 64, 64, threads=1)
+    r.set(Param.RENDER_MODE, RenderMode.STANDARD)   # progress per tile (hybrid: per group)
     r.set(Param.TILE_SIZE, 8)
     events, threads, frames = [], set(), {}
 
@@ -378,6 +379,7 @@ def test_callback_may_cancel_and_query_but_not_wait(renderer):
 def test_keyboard_interrupt_cancels_the_frame(renderer):
     import _thread
     r = configure(renderer, 64, 64, threads=1)
+    r.set(Param.RENDER_MODE, RenderMode.STANDARD)   # progress per tile
     r.set(Param.TILE_SIZE, 8)
     state = {"n": 0}
 

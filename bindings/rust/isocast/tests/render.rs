@@ -153,7 +153,7 @@ fn stats_and_thread_stats() {
     r.render_simple().unwrap();
     let s = r.stats().unwrap();
     assert_eq!((s.width, s.height, s.num_threads), (64, 64, 2));
-    assert_eq!(s.render_mode, Some(RenderMode::Standard));
+    assert_eq!(s.render_mode, Some(RenderMode::Hybrid));
     assert!(s.hits > 0 && s.rays_cast >= s.hits && s.cells_tested > 0 && s.traversal_steps > 0);
     assert!(s.time_total_ms >= s.time_phase2_ms && s.time_phase2_ms >= 0.0);
     let first = s.frame_id;
