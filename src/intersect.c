@@ -33,17 +33,22 @@ int isocast__intersect_cell(const double g[8], const double a[3], const double e
                             const isocast__solver *sv, isocast__cell_hit *hit)
 {
     if (sv->precision == ISOCAST_PRECISION_FLOAT) {
-        /* The isovalue is already subtracted in double.  Scaling by a power of
-         * two brings the largest corner near 1 without changing any sign or
-         * root: the float cubic's squares then neither underflow (|g| below
-         * ~1e-19) nor overflow (above ~1e18). */
+        /* The isovalue is already subtracted in double.  Outside 2^-60..2^60
+         * the float cubic's squares would underflow or overflow, so such
+         * corners are first scaled by a power of two that brings the largest
+         * near 1: no sign and no root changes. */
         float gf[8], af[3], ef[3];
-        double m = 0.0, scale;
+        double m = 0.0;
         int i, ex;
         for (i = 0; i < 8; i++) if (fabs(g[i]) > m) m = fabs(g[i]);
-        (void)frexp(m, &ex);
-        scale = m > 0.0 ? ldexp(1.0, -ex) : 1.0;
-        for (i = 0; i < 8; i++) gf[i] = (float)(g[i] * scale);
+        if (m > 0x1p-60 && m < 0x1p60) {
+            for (i = 0; i < 8; i++) gf[i] = (float)g[i];     /* the common case: safe as it is */
+        } else {
+            double scale;
+            (void)frexp(m, &ex);
+            scale = m > 0.0 ? ldexp(1.0, -ex) : 1.0;
+            for (i = 0; i < 8; i++) gf[i] = (float)(g[i] * scale);
+        }
         for (i = 0; i < 3; i++) { af[i] = (float)a[i]; ef[i] = (float)e[i]; }
         return solve_f(gf, af, ef, ref_inside, sv, hit);
     }
