@@ -158,7 +158,7 @@ stat() {   # metric lib dataset mode
 cat <<EOF
 # The base frame before and after the effects
 
-- command: \`bench/compare_base.sh --rounds $rounds --frames $frames --size $size --image $image --threads $threads\`
+- command: \`bench/compare_base.sh --rounds $rounds --frames $frames --size $size --image $image --threads $threads$([ "$instr" = 1 ] && echo ' --instructions' || :)\`
 - old: libisocast at $(git rev-parse --short "$base_rev") ($base_why), built with meson --buildtype=release in a temporary directory
 - new: build/libisocast.so.0 of the working tree at $head_rev
 - one binary, build/bench/isocast-bench-base, compiled against the current header and using only the

@@ -19,7 +19,8 @@
 #define PHANTOM_ISO_SKIN 500.0
 #define PHANTOM_ISO_BONE 1500.0
 
-/* Fills dst with n^3 samples, x fastest; a pure function of (n, seed). */
+/* Fills dst with n^3 samples, x fastest, on one thread per online CPU; a
+ * pure function of (n, seed). */
 void phantom_fill(uint16_t *dst, uint32_t n, uint64_t seed);
 
 /* An n^3 phantom volume (spacing 1, origin 0).  Errors as

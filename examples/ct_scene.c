@@ -79,9 +79,6 @@ int main(int argc, char **argv)
                                          (isocast_vec3f){0.20f, 0.23f, 0.30f}), "background") ||
         failed(isocast_renderer_set_vec3(r, ISOCAST_PARAM_BACKGROUND_BOTTOM,
                                          (isocast_vec3f){0.02f, 0.02f, 0.04f}), "background bottom") ||
-        /* EXACT: with the default BALANCED solver some shadow rays from the
-         * jaw, a few voxels under the skin, leak light (bright specks). */
-        failed(isocast_renderer_set_int(r, ISOCAST_PARAM_ACCURACY, ISOCAST_ACCURACY_EXACT), "accuracy") ||
         failed(isocast_renderer_render_sync(r, NULL, NULL), "render") ||
         failed(isocast_renderer_write_png(r, path), path))
         goto done;

@@ -99,10 +99,16 @@ void isocast__shade_effects(const isocast__effects *fx, const isocast__trace_ctx
                             const float n[3], double rgb[3])
 {
     const isocast__surface *sf = &fx->surf[hit->surface >= 0 && hit->surface < fx->nsurf ? hit->surface : 0];
-    double p[3], nn[3] = {n[0], n[1], n[2]}, vis_ao = 1.0;
-    int a, l;
+    double p[3], nn[3] = {n[0], n[1], n[2]}, vis_ao = 1.0, ps[3];
+    isocast__hit sharp = *hit;
+    int a, l, secondary = fx->ao_samples > 0;
+    for (l = 0; l < fx->nlights; l++) secondary |= fx->lights[l].shadows;
+    /* Secondary rays leave from the exact crossing: a coarse level's wide
+     * bracket would push their origins past thin surfaces (light leaks). */
+    if (secondary) isocast__refine_hit(&sharp);
     for (a = 0; a < 3; a++) {
         p[a] = org[a] + hit->t * dir[a];
+        ps[a] = org[a] + sharp.t * dir[a];
         rgb[a] = fx->ambient * sf->color[a];
     }
     for (l = 0; l < fx->nlights; l++) {
@@ -119,7 +125,7 @@ void isocast__shade_effects(const isocast__effects *fx, const isocast__trace_ctx
         if (ndl <= 0.0) continue;                 /* the light is behind the visible side */
         if (lt->shadows) {
             double so[3], tmin;
-            isocast__secondary_origin(ctx->index, hit, p, n, L, so, &tmin);
+            isocast__secondary_origin(ctx->index, &sharp, ps, n, L, so, &tmin);
             if (isocast__occluded(ctx, so, L, tmin, dist)) continue;
         }
         if (fx->specular > 0.0) {
@@ -132,6 +138,6 @@ void isocast__shade_effects(const isocast__effects *fx, const isocast__trace_ctx
         }
         for (a = 0; a < 3; a++) rgb[a] += lt->color[a] * (ndl * (1.0 - fx->ambient) * sf->color[a] + spec);
     }
-    if (fx->ao_samples > 0) vis_ao = ambient_visibility(fx, ctx, hit, p, n, px, py);
+    if (fx->ao_samples > 0) vis_ao = ambient_visibility(fx, ctx, &sharp, ps, n, px, py);
     for (a = 0; a < 3; a++) rgb[a] *= vis_ao;
 }

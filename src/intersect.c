@@ -55,6 +55,21 @@ int isocast__intersect_cell(const double g[8], const double a[3], const double e
     return solve_d(g, a, e, ref_inside, sv, hit);
 }
 
+void isocast__refine_hit(isocast__hit *hit)
+{
+    isocast__solver sv;
+    isocast__cell_hit ch;
+    int i;
+    if (hit->cap >= 0 || !(hit->tb > hit->ta)) return;
+    sv.method = ISOCAST_INTERSECT_MARMITT;
+    sv.steps = 0;
+    sv.precision = ISOCAST_PRECISION_DOUBLE;
+    if (!isocast__intersect_cell(hit->g, hit->a, hit->e, hit->ref, &sv, &ch)) return;
+    hit->t = hit->ta + ch.s * (hit->tb - hit->ta);
+    hit->err = ch.bracket * (hit->tb - hit->ta) + 1e-12 * (fabs(hit->t) + 1.0);
+    for (i = 0; i < 3; i++) hit->local[i] = hit->a[i] + ch.s * (hit->e[i] - hit->a[i]);
+}
+
 void isocast__trilinear_gradient(const double c[8], double u, double v, double w, double grad[3])
 {
     double y0, y1, z0, z1;

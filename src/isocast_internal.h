@@ -322,7 +322,14 @@ typedef struct isocast__hit {
     int      surface;             /* which isovalue */
     int      cap;                 /* clip plane of a capped cut face, or -1 */
     double   err;                 /* bound on |t - true crossing| (from the solver's bracket) */
+    /* the solved segment, so a hit can be refined later */
+    double   a[3], e[3], ta, tb;
+    int      ref;                 /* the class the crossing left */
 } isocast__hit;
+
+/* Re-solves a hit's cell at the exact level in double: a tight t and err for
+ * the origins of secondary rays, whatever level found the hit. */
+void isocast__refine_hit(isocast__hit *hit);
 
 #define ISOCAST__MAX_ISOS 8
 #define ISOCAST__MAX_CLIP 6

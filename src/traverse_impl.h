@@ -48,6 +48,7 @@ static int FN(trace_cell)(const isocast__trace_ctx *ctx, const isocast__ray *ray
     ch.bracket = best_bracket;
     memcpy(g, best_g, sizeof g);
     hit->surface = best;
+    hit->ref = (int)((ray->ref_mask >> best) & 1u);
 #else
     lo = hi = g[0] = c[0] - ctx->iso;
     for (i = 1; i < 8; i++) {
@@ -66,10 +67,14 @@ static int FN(trace_cell)(const isocast__trace_ctx *ctx, const isocast__ray *ray
     ctx->count->evals += ch.evals;
     if (!i) return 0;
     hit->surface = 0;
+    hit->ref = ray->ref_inside;
 #endif
     hit->t = ta + ch.s * (tb - ta);
     hit->err = ch.bracket * (tb - ta) + 1e-12 * (fabs(hit->t) + 1.0);
     hit->cap = -1;
+    hit->ta = ta;
+    hit->tb = tb;
+    for (i = 0; i < 3; i++) { hit->a[i] = a[i]; hit->e[i] = e[i]; }
     for (i = 0; i < 3; i++) {
         hit->cell[i] = cell[i];
         hit->local[i] = a[i] + ch.s * (e[i] - a[i]);

@@ -81,6 +81,8 @@ static void shadows_match_brute_force(void **state)
                 isocast__hit_normal(x, 0.0, ISOCAST_NORMAL_CENTRAL, &hit, dir, n);
                 ndl = n[0] * L[0] + n[1] * L[1] + n[2] * L[2];
                 if (ndl < 0.05) continue;                     /* unlit or too dim to tell apart */
+                /* the renderer's rule: the shadow ray leaves from the exact crossing */
+                isocast__refine_hit(&hit);
                 for (a = 0; a < 3; a++) p[a] = org[a] + hit.t * dir[a];
                 isocast__secondary_origin(x, &hit, p, n, L, so, &tmin);
                 blocked = isocast__occluded(&ctx, so, L, tmin, INFINITY);
