@@ -486,7 +486,7 @@ static void *primary_thread(void *p)
                 for (m = 0; m < 4; m++) {
                     float n[3];
                     double nd[3];
-                    isocast__hit_normal(j->x, j->iso, ISOCAST_NORMAL_CENTRAL + m, &hit, dir, n);
+                    isocast__hit_normal(j->x, ISOCAST_NORMAL_CENTRAL + m, &hit, dir, n);
                     for (a = 0; a < 3; a++) nd[a] = n[a];
                     j->ang_true[4 * i + m] = (float)angle_deg(nd, tn, 1);
                     j->ang_tri[4 * i + m] = (float)angle_deg(nd, tri, 1);

@@ -455,12 +455,12 @@ void isocast__schedule_free(isocast__schedule *s);
 /* ---- shade.c ------------------------------------------------------------------------- */
 typedef struct isocast__shade_params {
     int    normal_method;
-    double surface[3], background[3];
+    double surface[3];
     double ambient;
 } isocast__shade_params;
 
 /* World-space unit normal at a hit, facing against the ray direction. */
-void isocast__hit_normal(const isocast_index *x, double iso, int method, const isocast__hit *hit,
+void isocast__hit_normal(const isocast_index *x, int method, const isocast__hit *hit,
                          const double dir_world[3], float n_out[3]);
 void isocast__shade_diffuse(const isocast__shade_params *sp, const float n[3], const double dir_world[3],
                             uint8_t rgba[4]);

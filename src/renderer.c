@@ -270,7 +270,7 @@ static void shade_pixel(isocast_renderer *r, size_t i, const isocast__hit *hit, 
 {
     isocast__framebuffer *fb = &r->fb;
     float n[3] = {0.0f, 0.0f, 0.0f};
-    if (need_normal) isocast__hit_normal(r->index, r->frame.iso, r->frame.normal_method, hit, dir, n);
+    if (need_normal) isocast__hit_normal(r->index, r->frame.normal_method, hit, dir, n);
     if (fb->rgba) isocast__shade_diffuse(&r->shade, n, dir, fb->rgba + 4 * i);
     if (fb->normal) { fb->normal[3 * i] = n[0]; fb->normal[3 * i + 1] = n[1]; fb->normal[3 * i + 2] = n[2]; }
     write_hit_channels(r, i, hit, org, dir);
@@ -329,7 +329,7 @@ static void full_normal(const isocast_renderer *r, const isocast__hit *hit, cons
     double c[3];
     int a;
     if (hit->cap < 0) {
-        isocast__hit_normal(r->index, r->frame.iso, r->frame.normal_method, hit, dir, n);
+        isocast__hit_normal(r->index, r->frame.normal_method, hit, dir, n);
         return;
     }
     if (hit->cap < ISOCAST__MAX_CLIP) for (a = 0; a < 3; a++) c[a] = r->fx.clip[hit->cap][a];
@@ -589,7 +589,6 @@ static isocast_status prepare_frame(isocast_renderer *r)
     r->shade.ambient = s->ambient;
     for (i = 0; i < 3; i++) {
         r->shade.surface[i] = s->surface[i];
-        r->shade.background[i] = s->background[i];
         r->background8[i] = (uint8_t)(s->background[i] * 255.0 + 0.5);
     }
     r->background8[3] = 0;

@@ -75,13 +75,12 @@ static int vertex_differences(const isocast_index *x, const isocast__hit *hit, d
     return 1;
 }
 
-void isocast__hit_normal(const isocast_index *x, double iso, int method, const isocast__hit *hit,
+void isocast__hit_normal(const isocast_index *x, int method, const isocast__hit *hit,
                          const double dir[3], float n_out[3])
 {
     const double *sp = x->volume->spacing;
     double p[3], g[3], len, dd;
     int a, ok = 0;
-    ISOCAST_UNUSED(iso);
     for (a = 0; a < 3; a++) p[a] = (double)hit->cell[a] + hit->local[a];
     if (method == ISOCAST_NORMAL_CENTRAL) ok = differences(x, p, 0.5, 0, g);
     else if (method == ISOCAST_NORMAL_FORWARD) ok = differences(x, p, 1.0, 1, g);

@@ -13,9 +13,6 @@
 #include "isocast_internal.h"
 
 #include <string.h>
-#ifdef ISOCAST_DEBUG_TRACE
-#include <stdio.h>
-#endif
 
 typedef struct seg { int oct; double ta, tb; } seg;
 

@@ -127,7 +127,7 @@ static void check_hit_finite(const tracer *t, const isocast__hit *hit, const dou
         double len;
         uint8_t rgba[4];
         isocast__shade_params sp;
-        isocast__hit_normal(t->x, t->ctx.iso, m, hit, dir, n);
+        isocast__hit_normal(t->x, m, hit, dir, n);
         len = sqrt((double)n[0] * n[0] + (double)n[1] * n[1] + (double)n[2] * n[2]);
         if (!isfinite(n[0]) || !isfinite(n[1]) || !isfinite(n[2]) || fabs(len - 1.0) > 1e-5)
             fail_msg("%s/%s: normal method %d gives (%g %g %g) at t = %.17g", level_name(t->level),

@@ -78,7 +78,7 @@ static void shadows_match_brute_force(void **state)
                     assert_int_equal(c[3], 0);
                     continue;
                 }
-                isocast__hit_normal(x, 0.0, ISOCAST_NORMAL_CENTRAL, &hit, dir, n);
+                isocast__hit_normal(x, ISOCAST_NORMAL_CENTRAL, &hit, dir, n);
                 ndl = n[0] * L[0] + n[1] * L[1] + n[2] * L[2];
                 if (ndl < 0.05) continue;                     /* unlit or too dim to tell apart */
                 /* the renderer's rule: the shadow ray leaves from the exact crossing */
