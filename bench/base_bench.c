@@ -21,7 +21,6 @@
  * Exit status: 0 success, 1 a library call failed, 2 bad usage.            */
 #include <isocast/isocast.h>
 
-#include "phantom.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -117,11 +116,13 @@ static void library_path(char *buf, size_t n)
     fclose(f);
 }
 
-static isocast_volume *make_turbulence(const options *o)
+/* The library's generators: TURBULENCE, or HEAD_PHANTOM (the CT-like head,
+ * u16, skin at 500; libraries before 0.2 lack it, hence --prepare). */
+static isocast_volume *make_volume(const options *o, isocast_generator g)
 {
     isocast_generator_desc gd = ISOCAST_GENERATOR_DESC_INIT;
     isocast_volume *v = NULL;
-    gd.generator = ISOCAST_GEN_TURBULENCE;
+    gd.generator = g;
     gd.dims[0] = gd.dims[1] = gd.dims[2] = (uint32_t)o->size;
     gd.seed = o->seed;
     check(isocast_volume_generate(&v, &gd), "isocast_volume_generate");
@@ -146,20 +147,23 @@ static int prepare(const options *o)
     size_t n = (size_t)o->size, count = n * n * n, i;
     uint16_t *ct = (uint16_t *)malloc(count * sizeof *ct);
     uint8_t *tb = (uint8_t *)malloc(count);
-    isocast_volume *v;
+    isocast_volume *v, *h;
     uint32_t x, y, z;
     int rc;
     if (!ct || !tb) { fprintf(stderr, PROG ": out of memory\n"); return 1; }
-    phantom_fill(ct, (uint32_t)n, o->seed);
-    v = make_turbulence(o);
+    v = make_volume(o, ISOCAST_GEN_TURBULENCE);
+    h = make_volume(o, ISOCAST_GEN_HEAD_PHANTOM);
     for (z = 0, i = 0; z < n; z++)
         for (y = 0; y < n; y++)
             for (x = 0; x < n; x++, i++) {
-                double s;
+                double s, c;
                 check(isocast_volume_get_value(v, x, y, z, &s), "isocast_volume_get_value");
+                check(isocast_volume_get_value(h, x, y, z, &c), "isocast_volume_get_value");
                 tb[i] = (uint8_t)(s + 0.5);
+                ct[i] = (uint16_t)(c + 0.5);
             }
     isocast_volume_release(v);
+    isocast_volume_release(h);
     rc = write_file(o->prepare, "ct.raw", ct, count * sizeof *ct) ||
          write_file(o->prepare, "turbulence.raw", tb, count);
     free(ct);
@@ -218,15 +222,14 @@ int main(int argc, char **argv)
     for (ds = 0; ds < 2; ds++) {
         /* the views and isovalues of isocast-bench-effects */
         const char *name = ds == 0 ? "ct" : "turbulence";
-        double iso = ds == 0 ? PHANTOM_ISO_SKIN : 127.5;
+        double iso = ds == 0 ? 500.0 : 127.5;
         float phi = ds == 0 ? 72.0f : 60.0f, theta = ds == 0 ? -110.0f : 30.0f, zoom = ds == 0 ? 1.3f : 1.0f;
         isocast_volume *v;
         isocast_index *x = NULL;
         isocast_renderer *r = NULL;
         if (o.only && strcmp(o.only, name) != 0) continue;
         if (o.data) v = load(&o, name, ds == 0 ? ISOCAST_SCALAR_U16 : ISOCAST_SCALAR_U8);
-        else if (ds == 0) check(phantom_volume(&v, (uint32_t)o.size, o.seed), "phantom_volume");
-        else v = make_turbulence(&o);
+        else v = make_volume(&o, ds == 0 ? ISOCAST_GEN_HEAD_PHANTOM : ISOCAST_GEN_TURBULENCE);
         check(isocast_index_build(&x, v, NULL), "isocast_index_build");
         check(isocast_renderer_create(&r, x), "isocast_renderer_create");
         check(isocast_renderer_set_int(r, ISOCAST_PARAM_IMAGE_WIDTH, o.image), "set IMAGE_WIDTH");

@@ -1,7 +1,7 @@
 /* effects_bench.c - isocast-bench-effects: what each effect of the scene API
  * costs on top of the base frame (one isovalue, diffuse headlight), alone and
  * in typical combinations, on two datasets: a CT-like head phantom
- * (bench/phantom.c, uint16; skin 500, bone 1500) and the turbulent mixing
+ * (ISOCAST_GEN_HEAD_PHANTOM, uint16; skin 500, bone 1500) and the turbulent mixing
  * layer (ISOCAST_GEN_TURBULENCE, default isovalue).
  *
  * Every scene has its own renderer on the dataset's one index, so no setting
@@ -22,7 +22,6 @@
 
 #include "benchutil.h"
 
-#include "phantom.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -231,9 +230,15 @@ static void load_dataset(dataset *d, int which, const options *o)
         d->name = "ct";
         d->title = "CT-like head phantom (uint16)";
         fprintf(stderr, PROG ": building the head phantom %d^3 ...\n", o->size);
-        bench_check(phantom_volume(&d->vol, (uint32_t)o->size, o->seed), "phantom_volume");
-        d->iso = d->iso_outer = PHANTOM_ISO_SKIN;
-        d->iso_inner = PHANTOM_ISO_BONE;
+        {
+            isocast_generator_desc gd = ISOCAST_GENERATOR_DESC_INIT;
+            gd.generator = ISOCAST_GEN_HEAD_PHANTOM;
+            gd.dims[0] = gd.dims[1] = gd.dims[2] = (uint32_t)o->size;
+            gd.seed = o->seed;
+            bench_check(isocast_volume_generate(&d->vol, &gd), "isocast_volume_generate");
+        }
+        d->iso = d->iso_outer = 500.0;       /* skin */
+        d->iso_inner = 1500.0;               /* bone */
         d->phi = 72.0f; d->theta = -110.0f; d->zoom = 1.3f;
     } else {
         isocast_generator_desc gd = ISOCAST_GENERATOR_DESC_INIT;

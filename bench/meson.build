@@ -56,13 +56,10 @@ test('bench-layout-smoke', isocast_bench_layout, suite: 'bench', timeout: 60,
   args: ['--size', '24', '--image', '32', '--repeat', '1', '--threads', '1'])
 
 # isocast-bench-effects: the cost of each effect of the scene API alone and in
-# combinations, against the base frame, on a CT-like head phantom (phantom.c,
-# shared with examples/ct_scene.c) and the turbulence (docs/bench/effects.md).
-bench_phantom = static_library('isocast_bench_phantom', 'phantom.c',
-  dependencies: [isocast_dep, threads_dep, m_dep],
-  install: false)
+# combinations, against the base frame, on the CT-like head phantom
+# (ISOCAST_GEN_HEAD_PHANTOM) and the turbulence (docs/bench/effects.md).
 isocast_bench_effects = executable('isocast-bench-effects', 'effects_bench.c',
-  link_with: [bench_phantom, bench_util],
+  link_with: bench_util,
   dependencies: [isocast_dep, threads_dep, m_dep])
 test('bench-effects-smoke', isocast_bench_effects, suite: 'bench', timeout: 120,
   args: ['--size', '24', '--image', '48', '--repeat', '1',
@@ -73,7 +70,6 @@ test('bench-effects-smoke', isocast_bench_effects, suite: 'bench', timeout: 120,
 # bench/compare_base.sh can run it against the library before the effects and
 # against this one (docs/bench/effects_base.md).
 isocast_bench_base = executable('isocast-bench-base', 'base_bench.c',
-  link_with: bench_phantom,
   dependencies: [isocast_dep, threads_dep, m_dep])
 test('bench-base-smoke', isocast_bench_base, suite: 'bench', timeout: 60,
   args: ['--size', '24', '--image', '48', '--frames', '1'])

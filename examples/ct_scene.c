@@ -1,15 +1,14 @@
 /* ct_scene.c - the scene API on a CT-like volume: translucent skin over
  * opaque bone, one shadow-casting directional light plus a dim headlight, a
  * clip plane cutting the head open with capped cut faces, and a background
- * gradient.  The volume is the procedural head phantom of bench/phantom.c.
+ * gradient.  The volume is the library's procedural head
+ * phantom (ISOCAST_GEN_HEAD_PHANTOM).
  *
  *     isocast-ct-scene [out.png [SIZE]]     (default ct_scene.png, 768)
  *
  * SIZE is the square image edge; the phantom has SIZE/3 samples per axis
  * (32..256), so a small SIZE makes a quick smoke test.                       */
 #include <isocast/isocast.h>
-
-#include "phantom.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -27,6 +26,7 @@ int main(int argc, char **argv)
     const char *path = argc > 1 ? argv[1] : "ct_scene.png";
     long size = argc > 2 ? strtol(argv[2], NULL, 10) : 768;
     uint32_t n;
+    isocast_generator_desc gen = ISOCAST_GENERATOR_DESC_INIT;
     isocast_volume *volume = NULL;
     isocast_index *index = NULL;
     isocast_renderer *r = NULL;
@@ -35,8 +35,8 @@ int main(int argc, char **argv)
 
     /* Skin at 500 (soft tissue against air), bone at 1500. */
     const isocast_isosurface surfaces[2] = {
-        {PHANTOM_ISO_SKIN, {0.98f, 0.70f, 0.58f}, 0.35f},
-        {PHANTOM_ISO_BONE, {0.97f, 0.95f, 0.88f}, 1.0f},
+        {500.0, {0.98f, 0.70f, 0.58f}, 0.35f},
+        {1500.0, {0.97f, 0.95f, 0.88f}, 1.0f},
     };
     /* A warm key light from above, front left, casting shadows; a dim
      * headlight so the shadowed side keeps some shape. */
@@ -61,7 +61,10 @@ int main(int argc, char **argv)
         planes[3] = -(nu[0] * (u0[0] + 1.0f) + nu[1] * (u0[1] + 1.0f) + nu[2] * (u0[2] + 1.0f)) * c;
     }
 
-    if (failed(phantom_volume(&volume, n, 1), "phantom") ||
+    gen.generator = ISOCAST_GEN_HEAD_PHANTOM;
+    gen.dims[0] = gen.dims[1] = gen.dims[2] = n;
+    gen.seed = 1;
+    if (failed(isocast_volume_generate(&volume, &gen), "phantom") ||
         failed(isocast_index_build(&index, volume, NULL), "index") ||
         failed(isocast_renderer_create(&r, index), "renderer") ||
         failed(isocast_renderer_set_int(r, ISOCAST_PARAM_IMAGE_WIDTH, (int32_t)size), "width") ||

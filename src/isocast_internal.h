@@ -148,6 +148,10 @@ void isocast__volume_finish(isocast_volume *v);
 /* Validates dims and returns the sample count, or 0 with the error set in *st. */
 uint64_t isocast__checked_count(const uint32_t dims[3], isocast_scalar_type type, isocast_status *st);
 
+/* ---- phantom.c ------------------------------------------------------------------
+ * The CT-like head at normalised point p ([-1,1]^3), boundary ramps w wide. */
+double isocast__phantom_sample(const double p[3], double w, uint32_t seed);
+
 /* ---- blocks.c / bono.c / index.c ----------------------------------------------
  * Ranges are stored as 16-bit codes of an affine map value = vmin + code * scale
  * that is exact for integer data spanning <= 65536 values (scale 1) and

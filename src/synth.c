@@ -14,6 +14,7 @@
  *   NESTED_SPHERES   -                                           [-1, 1]         0.5
  *   TURBULENCE       [0] half-width of the layer 0.4 (<= 10),    [0, 1]          0.5
  *                    [1] feature frequency scale 1 (<= 1000)
+ *   HEAD_PHANTOM     -                                           [0, 65535]      500
  * D is half the volume's diagonal in voxels (at least 1); values outside the
  * natural range are clamped by the integer mapping.  Parameters a generator
  * does not use must be zero (reserved for later meanings).
@@ -101,6 +102,20 @@ static void nested_row(const synth *s, uint32_t y, uint32_t z, double *out)
     for (x = 0; x < s->n[0]; x++) {
         double dx = (double)x - s->c[0];
         out[x] = 1.0 - sqrt(dx * dx + yz) / s->p[0];
+    }
+}
+
+/* The head phantom (phantom.c) on [-1,1] per axis; p[0..2] the step per
+ * voxel, p[3] the ramp width (3 voxels of the finest axis). */
+static void phantom_row(const synth *s, uint32_t y, uint32_t z, double *out)
+{
+    double q[3];
+    uint32_t x;
+    q[1] = y * s->p[1] - 1.0;
+    q[2] = z * s->p[2] - 1.0;
+    for (x = 0; x < s->n[0]; x++) {
+        q[0] = x * s->p[0] - 1.0;
+        out[x] = isocast__phantom_sample(q, s->p[3], s->seeds[0]);
     }
 }
 
@@ -417,6 +432,7 @@ static const char *generator_name(isocast_generator g)
     case ISOCAST_GEN_TORUS:          return "TORUS";
     case ISOCAST_GEN_NESTED_SPHERES: return "NESTED_SPHERES";
     case ISOCAST_GEN_TURBULENCE:     return "TURBULENCE";
+    case ISOCAST_GEN_HEAD_PHANTOM:   return "HEAD_PHANTOM";
     }
     return "?";
 }
@@ -523,12 +539,28 @@ isocast_status isocast_volume_generate(isocast_volume **out, const isocast_gener
         s.lo = 0.0; s.hi = 1.0; iso = 0.5;
         break;
     }
+    case ISOCAST_GEN_HEAD_PHANTOM: {
+        static const double defs[4] = {0, 0, 0, 0};
+        double hmin = 2.0;
+        if ((st = get_params(&d, 0, defs, prm)) != ISOCAST_OK) return st;
+        s.row = phantom_row;
+        for (a = 0; a < 3; a++) {
+            s.p[a] = s.n[a] > 1 ? 2.0 / (double)(s.n[a] - 1) : 1.0;
+            if (s.p[a] < hmin) hmin = s.p[a];
+        }
+        s.p[3] = 3.0 * hmin;
+        s.seeds[0] = (uint32_t)(d.seed ^ (d.seed >> 32));
+        /* the values are CT-like numbers: u16 stores them as they are */
+        s.lo = 0.0; s.hi = 65535.0; iso = 500.0;
+        break;
+    }
     default:
         return isocast__fail(ISOCAST_ERR_UNSUPPORTED, "unknown generator %d", (int)d.generator);
     }
 
     s.type = d.type ? d.type
-                    : (d.generator == ISOCAST_GEN_TURBULENCE ? ISOCAST_SCALAR_U8 : ISOCAST_SCALAR_F32);
+                    : (d.generator == ISOCAST_GEN_TURBULENCE ? ISOCAST_SCALAR_U8
+                       : d.generator == ISOCAST_GEN_HEAD_PHANTOM ? ISOCAST_SCALAR_U16 : ISOCAST_SCALAR_F32);
     if (isocast_scalar_size(s.type) == 0)
         return isocast__fail(ISOCAST_ERR_UNSUPPORTED, "unknown scalar type %d", (int)s.type);
     st = isocast__volume_alloc(&s.v, s.n, s.type, NULL, NULL);

@@ -345,6 +345,39 @@ static void test_turbulence_params(void **state)
 }
 
 /* ---- thread independence and defaults ------------------------------------------- */
+/* The head phantom: air outside the head, the brain at the centre, the skull
+ * along the top of the head above it, bone values at most about 2100, and the
+ * same bytes for a float volume (rounded) and any thread count. */
+static void test_head_phantom(void **state)
+{
+    isocast_volume *v = gen(ISOCAST_GEN_HEAD_PHANTOM, 49, 49, 49, 0, 1);
+    isocast_volume *w = gen(ISOCAST_GEN_HEAD_PHANTOM, 49, 49, 49, 0, 2);
+    isocast_volume *f = gen(ISOCAST_GEN_HEAD_PHANTOM, 49, 49, 49, ISOCAST_SCALAR_F32, 2);
+    isocast_volume_info info = info_of(v);
+    uint32_t z, top_bone = 0, x, y;
+    (void)state;
+    assert_int_equal(info.type, ISOCAST_SCALAR_U16);           /* the natural type */
+    assert_true(info.suggested_isovalue == 500.0);
+    assert_true(val(v, 0, 0, 0) == 0.0 && val(v, 48, 48, 48) == 0.0);   /* corners: air */
+    /* off the midline fissure (CSF, about 900 at x = 0), the brain: 1150 +- 90 */
+    assert_in_range((long)val(v, 24, 24, 24), 800, 1000);
+    assert_in_range((long)val(v, 20, 24, 24), 1050, 1250);
+    /* straight up from there: brain, then the skull (> 1500), then air */
+    for (z = 24; z < 49; z++)
+        if (val(v, 20, 24, z) > 1500.0) top_bone = z;
+    assert_in_range(top_bone, 40, 46);
+    assert_true(val(v, 20, 24, 48) < 500.0);
+    assert_true(info.value_max > 1800.0 && info.value_max < 2300.0);
+    assert_same_samples(v, w);
+    for (z = 0; z < 49; z += 3)
+        for (y = 0; y < 49; y += 2)
+            for (x = 0; x < 49; x++)
+                assert_true(fabs(floor(val(f, x, y, z) + 0.5) - val(v, x, y, z)) == 0.0);
+    isocast_volume_release(v);
+    isocast_volume_release(w);
+    isocast_volume_release(f);
+}
+
 static void test_threads_do_not_matter(void **state)
 {
     static const isocast_generator gens[] = {ISOCAST_GEN_MARSCHNER_LOBB, ISOCAST_GEN_SPHERE,
@@ -471,6 +504,7 @@ int main(void)
         cmocka_unit_test(test_turbulence_basics),
         cmocka_unit_test(test_turbulence_depth_complexity),
         cmocka_unit_test(test_turbulence_params),
+        cmocka_unit_test(test_head_phantom),
         cmocka_unit_test(test_threads_do_not_matter),
         cmocka_unit_test(test_defaults_and_small),
         cmocka_unit_test(test_errors),

@@ -191,7 +191,9 @@ typedef enum isocast_generator {
     ISOCAST_GEN_SPHERE          = 2, /* R - |p - c| in voxels; iso 0                */
     ISOCAST_GEN_TORUS           = 3, /* r - distance to the core circle; iso 0      */
     ISOCAST_GEN_NESTED_SPHERES  = 4, /* 1 - |p - c| / R: each isovalue a sphere     */
-    ISOCAST_GEN_TURBULENCE      = 5  /* mixing layer: noise-displaced plane, 8-bit  */
+    ISOCAST_GEN_TURBULENCE      = 5, /* mixing layer: noise-displaced plane, 8-bit  */
+    ISOCAST_GEN_HEAD_PHANTOM    = 6  /* CT-like head, u16 values 0..~2100: skin 500,
+                                        bone 1500 (since 0.2)                       */
 } isocast_generator;
 
 typedef struct isocast_generator_desc {
@@ -199,9 +201,10 @@ typedef struct isocast_generator_desc {
     isocast_generator   generator;
     uint32_t            dims[3];     /* samples per axis; 0 => 64               */
     isocast_scalar_type type;        /* 0 => the generator's natural type:
-                                        F32, or U8 for TURBULENCE.  Integer
+                                        F32, U8 for TURBULENCE, U16 for
+                                        HEAD_PHANTOM.  Integer
                                         types scale the natural range.          */
-    uint64_t            seed;        /* used by TURBULENCE                       */
+    uint64_t            seed;        /* used by TURBULENCE and HEAD_PHANTOM      */
     double              params[4];   /* generator-specific, 0 => default (see
                                         the README's generator table)           */
     uint32_t            num_threads; /* 0 => all CPUs                           */

@@ -167,7 +167,8 @@ def test_generate_every_generator(gen):
     with isocast.Volume.generate(gen, (12, 10, 8), num_threads=1, seed=3) as v:
         info = v.info()
         assert info.dims == (12, 10, 8)
-        expected = ScalarType.U8 if gen == Generator.TURBULENCE else ScalarType.F32
+        expected = {Generator.TURBULENCE: ScalarType.U8,
+                    Generator.HEAD_PHANTOM: ScalarType.U16}.get(gen, ScalarType.F32)
         assert info.type == expected and not math.isnan(info.suggested_isovalue)
 
 

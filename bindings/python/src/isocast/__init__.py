@@ -89,6 +89,7 @@ class Generator(IntEnum):
     TORUS = 3
     NESTED_SPHERES = 4
     TURBULENCE = 5
+    HEAD_PHANTOM = 6
 
 
 class Param(IntEnum):

@@ -113,6 +113,7 @@ pub const ISOCAST_GEN_SPHERE: isocast_generator = 2;
 pub const ISOCAST_GEN_TORUS: isocast_generator = 3;
 pub const ISOCAST_GEN_NESTED_SPHERES: isocast_generator = 4;
 pub const ISOCAST_GEN_TURBULENCE: isocast_generator = 5;
+pub const ISOCAST_GEN_HEAD_PHANTOM: isocast_generator = 6;
 
 /// Set `size` to `size_of::<isocast_generator_desc>()` (`ISOCAST_GENERATOR_DESC_INIT`).
 #[repr(C)]

@@ -260,6 +260,8 @@ c_enum! {
         NestedSpheres = sys::ISOCAST_GEN_NESTED_SPHERES,
         /// Mixing layer: a noise-displaced plane, 8-bit; uses the seed.
         Turbulence = sys::ISOCAST_GEN_TURBULENCE,
+        /// A CT-like head, 16-bit: skin at 500, bone at 1500; uses the seed.
+        HeadPhantom = sys::ISOCAST_GEN_HEAD_PHANTOM,
     }
 }
 

@@ -176,7 +176,11 @@ fn generators() {
         let v = Volume::generate(g, [17, 18, 19], 42).unwrap();
         let info = v.info();
         assert_eq!(info.dims, [17, 18, 19], "{g:?}");
-        let want = if g == Generator::Turbulence { ScalarType::U8 } else { ScalarType::F32 };
+        let want = match g {
+            Generator::Turbulence => ScalarType::U8,
+            Generator::HeadPhantom => ScalarType::U16,
+            _ => ScalarType::F32,
+        };
         assert_eq!(info.scalar_type, Some(want), "{g:?}");
         assert!(info.suggested_isovalue.is_some(), "{g:?}");
         assert!(info.value_min <= info.value_max);

@@ -1,15 +1,16 @@
-/* phantom.c - the procedural CT-like head phantom of phantom.h.
+/* phantom.c - ISOCAST_GEN_HEAD_PHANTOM: a procedural CT-like head.
  *
- * Every structure is a signed distance in normalised coordinates ([-1,1] per
- * axis); a distance becomes a membership through a smooth ramp about 3
- * voxels wide, and the materials are blended in order: air, soft tissue,
- * CSF in the skull cavity, brain, bone.  Noise is seeded value noise.      */
-#include "phantom.h"
-
-#include <math.h>
-#include <pthread.h>
-#include <stdlib.h>
-#include <unistd.h>
+ * Layout (z up, the face looks toward -y): air 0; soft tissue about 1000 in
+ * an ellipsoidal head with a nose, ears and a neck, lightly noisy; a skull
+ * about 2000 between two ellipsoids, with eye sockets, a foramen at its base
+ * and a jaw; vertebrae down the neck; a softer folded brain (about 1150)
+ * inside the skull, with CSF (about 800) around it.  Every structure is a
+ * signed distance in normalised coordinates ([-1,1] per axis); a distance
+ * becomes a membership through a smooth ramp about 3 voxels wide, so the
+ * trilinear isosurfaces are smooth, and the materials are blended in order:
+ * air, soft tissue, CSF in the skull cavity, brain, bone.  Noise is seeded
+ * value noise.  Isovalues: skin 500, bone 1500.                             */
+#include "isocast_internal.h"
 
 /* ---- noise ------------------------------------------------------------------ */
 static uint32_t hash4(int32_t x, int32_t y, int32_t z, uint32_t s)
@@ -132,7 +133,7 @@ static double d_brain(const double p[3], uint32_t s)
     return fmax(d, 0.012 - fabs(p[0]) - fmax(0.0, -(p[2] - 0.05)) * 0.5);  /* midline fissure, upper part */
 }
 
-static double sample(const double p[3], double w, uint32_t s)
+double isocast__phantom_sample(const double p[3], double w, uint32_t s)
 {
     double ds = d_skin(p), v, m;
     if (ds > w) return 0.0;                                      /* air, and nothing inside */
@@ -143,71 +144,4 @@ static double sample(const double p[3], double w, uint32_t s)
     }
     if ((m = inside(d_bone(p), w)) > 0.0) v = lerp(v, 2000.0 + 120.0 * fbm(p, 10.0, s + 9u), m);
     return v;
-}
-
-typedef struct fill_job {
-    uint16_t *dst;
-    uint32_t n, s, z0, z1;
-} fill_job;
-
-static void *fill_slabs(void *p)
-{
-    const fill_job *j = (const fill_job *)p;
-    uint32_t n = j->n, x, y, z;
-    double h = n > 1 ? 2.0 / (double)(n - 1) : 1.0, w = 3.0 * h;
-    for (z = j->z0; z < j->z1; z++)
-        for (y = 0; y < n; y++)
-            for (x = 0; x < n; x++) {
-                double q[3], v;
-                q[0] = x * h - 1.0; q[1] = y * h - 1.0; q[2] = z * h - 1.0;
-                v = sample(q, w, j->s);
-                v = v < 0.0 ? 0.0 : (v > 65535.0 ? 65535.0 : v);
-                j->dst[x + (size_t)n * (y + (size_t)n * z)] = (uint16_t)(v + 0.5);
-            }
-    return NULL;
-}
-
-/* Slabs of z on up to 64 threads (one per online CPU); the samples do not
- * depend on the split. */
-void phantom_fill(uint16_t *dst, uint32_t n, uint64_t seed)
-{
-    fill_job jobs[64];
-    pthread_t tid[64];
-    int started[64];
-    long cpus = sysconf(_SC_NPROCESSORS_ONLN);
-    uint32_t t, nt = cpus < 1 ? 1u : (cpus > 64 ? 64u : (uint32_t)cpus);
-    if (nt > n) nt = n;
-    for (t = 0; t < nt; t++) {
-        jobs[t].dst = dst;
-        jobs[t].n = n;
-        jobs[t].s = (uint32_t)(seed ^ (seed >> 32));
-        jobs[t].z0 = (uint32_t)((uint64_t)n * t / nt);
-        jobs[t].z1 = (uint32_t)((uint64_t)n * (t + 1) / nt);
-        started[t] = t > 0 && pthread_create(&tid[t], NULL, fill_slabs, &jobs[t]) == 0;
-    }
-    fill_slabs(&jobs[0]);
-    for (t = 1; t < nt; t++) {
-        if (started[t]) pthread_join(tid[t], NULL);
-        else fill_slabs(&jobs[t]);          /* no thread: do the slab here */
-    }
-}
-
-isocast_status phantom_volume(isocast_volume **out, uint32_t n, uint64_t seed)
-{
-    isocast_volume_desc d = ISOCAST_VOLUME_DESC_INIT;
-    size_t count = (size_t)n * n * n;
-    uint16_t *data;
-    isocast_status st;
-    if (out) *out = NULL;
-    if (!out || n < 2) return ISOCAST_ERR_INVALID_ARGUMENT;
-    data = (uint16_t *)malloc(count * sizeof *data);
-    if (!data) return ISOCAST_ERR_OUT_OF_MEMORY;
-    phantom_fill(data, n, seed);
-    d.dims[0] = d.dims[1] = d.dims[2] = n;
-    d.type = ISOCAST_SCALAR_U16;
-    d.data = data;
-    d.data_size = count * sizeof *data;
-    st = isocast_volume_create(out, &d);                  /* copies the samples */
-    free(data);
-    return st;
 }

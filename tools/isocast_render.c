@@ -34,7 +34,7 @@ static const name_value endian_names[] = {
 static const name_value gen_names[] = {
     {"ml", ISOCAST_GEN_MARSCHNER_LOBB}, {"sphere", ISOCAST_GEN_SPHERE},
     {"torus", ISOCAST_GEN_TORUS}, {"nested", ISOCAST_GEN_NESTED_SPHERES},
-    {"turbulence", ISOCAST_GEN_TURBULENCE}, {NULL, 0}};
+    {"turbulence", ISOCAST_GEN_TURBULENCE}, {"phantom", ISOCAST_GEN_HEAD_PHANTOM}, {NULL, 0}};
 static const name_value normal_names[] = {
     {"central", ISOCAST_NORMAL_CENTRAL}, {"forward", ISOCAST_NORMAL_FORWARD},
     {"analytic", ISOCAST_NORMAL_ANALYTIC}, {"interp-cd", ISOCAST_NORMAL_INTERP_CD}, {NULL, 0}};
@@ -390,7 +390,7 @@ static const option_def option_table[] = {
     {"gen", 0, "NAME", opt_gen, gen_names, "built-in procedural volume"},
     {"gen-size", 0, "N", opt_gen_size, NULL, "--gen volume of N^3 samples (default 64)"},
     {"gen-type", 0, "TYPE", opt_gen_type, type_names, "--gen sample type (default: natural)"},
-    {"seed", 0, "S", opt_seed, NULL, "--gen seed (turbulence)"},
+    {"seed", 0, "S", opt_seed, NULL, "--gen seed (turbulence, phantom)"},
     {"gen-params", 0, "P0[,P1..]", opt_gen_params, NULL, "--gen parameters, 0 = default (see README)"},
     {NULL, 0, NULL, NULL, NULL, "Rendering"},
     {"iso", 0, "VALUE", opt_iso, NULL, "isovalue (default: the volume's suggested one)"},

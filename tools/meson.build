@@ -1,0 +1,18 @@
+# Command-line programs installed with the library (zstd's programs/,
+# libxkbcommon's tools/): isocast-render renders any volume the library reads.
+isocast_render = executable('isocast-render', 'isocast_render.c',
+  dependencies: [isocast_dep, m_dep],
+  install: true)
+
+# Smoke tests: each run renders a small frame into the build directory.
+out = meson.current_build_dir()
+test('render-sphere', isocast_render, suite: 'tools',
+  args: ['--gen', 'sphere', '--gen-size', '32', '--size', '64x48', '--threads', '2',
+         '-o', out / 'test-sphere.png', '--depth-png', out / 'test-sphere-depth.png',
+         '--depth-raw', out / 'test-sphere-depth.f32'])
+test('render-json', isocast_render, suite: 'tools',
+  args: ['--gen', 'torus', '--gen-size', '24', '--size', '40x40', '--json', '--repeat', '2',
+         '-o', out / 'test-torus.png'])
+test('render-help', isocast_render, args: ['--help'], suite: 'tools')
+test('render-bad-option', isocast_render, args: ['--no-such-option'], suite: 'tools',
+  should_fail: true)
