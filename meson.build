@@ -9,7 +9,7 @@ isocast_soversion = '0'
 
 cc = meson.get_compiler('c')
 add_project_arguments(cc.get_supported_arguments(
-  '-Wshadow', '-Wstrict-prototypes', '-Wmissing-prototypes', '-Wno-unused-function',
+  '-Wshadow', '-Wstrict-prototypes', '-Wmissing-prototypes',
   '-D_POSIX_C_SOURCE=200809L'), language: 'c')
 
 threads_dep = dependency('threads')
@@ -26,7 +26,8 @@ isocast_sources = files(
   'src/blocks.c', 'src/bono.c', 'src/index.c',
   'src/camera.c', 'src/intersect.c', 'src/traverse.c', 'src/shade.c',
   'src/lists.c', 'src/schedule.c', 'src/cast.c', 'src/effects.c',
-  'src/pool.c', 'src/framebuffer.c', 'src/png.c', 'src/renderer.c')
+  'src/pool.c', 'src/framebuffer.c', 'src/png.c',
+  'src/settings.c', 'src/plan.c', 'src/frame.c', 'src/renderer.c')
 isocast_map = meson.current_source_dir() / 'src' / 'isocast.map'
 isocast_deps = [threads_dep, png_dep, zlib_dep, m_dep]
 

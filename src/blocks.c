@@ -201,3 +201,13 @@ isocast__iso_codes isocast__iso_to_codes(const isocast_index *x, double iso)
     c.hi = (int32_t)hi;
     return c;
 }
+
+void isocast__isoset_init(isocast__isoset *set, const isocast_index *x, const double *isos, int n)
+{
+    int j;
+    set->n = n < 1 ? 1 : (n > ISOCAST__MAX_ISOS ? ISOCAST__MAX_ISOS : n);
+    for (j = 0; j < set->n; j++) {
+        set->v[j] = isos[j];
+        set->codes[j] = isocast__iso_to_codes(x, isos[j]);
+    }
+}

@@ -116,17 +116,12 @@ isocast_status isocast__bono_build(isocast_index *x)
         isocast__bono_node *n = &x->nodes[i];
         int oct;
         n->range.lo = 0xffffu; n->range.hi = 0;
-        if (n->first == ISOCAST__BLOCK_CHILDREN) {
-            for (oct = 0; oct < 8; oct++)
-                if (n->mask & (1u << oct)) {
-                    uint32_t b[3];
-                    for (a = 0; a < 3; a++) b[a] = n->org[a] + (uint32_t)((oct >> a) & 1);
-                    range_add(&n->range, x->block_range[isocast__block_id(x, b[0], b[1], b[2])]);
-                }
-        } else {
-            uint32_t k = n->first;
-            for (oct = 0; oct < 8; oct++)
-                if (n->mask & (1u << oct)) range_add(&n->range, x->nodes[k++].range);
+        for (oct = 0; oct < 8; oct++) {
+            uint32_t b[3], child;
+            uint64_t id;
+            if (!(n->mask & (1u << oct))) continue;
+            range_add(&n->range, isocast__bono_child(x, n, oct, b, &id, &child) ? x->block_range[id]
+                                                                                 : x->nodes[child].range);
         }
     }
     /* Depth: levels of interior nodes plus the block level. */

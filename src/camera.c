@@ -1,4 +1,4 @@
-/* camera.c - perspective and orthographic cameras, and primary rays. */
+/* camera.c - perspective and orthographic cameras, the orbit views, and primary rays. */
 #include "isocast_internal.h"
 
 static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
@@ -53,6 +53,28 @@ isocast_status isocast__camera_setup(isocast__camera *cam, int projection, const
     cam->width = width;
     cam->height = height;
     return ISOCAST_OK;
+}
+
+void isocast__orbit(const isocast_volume *v, double phi_deg, double theta_deg, double zoom, double eye[3],
+                    double target[3], double up[3], double *fovy_deg)
+{
+    const double deg = 3.14159265358979323846 / 180.0;
+    double c[3], r2 = 0.0, dist, ph = phi_deg * deg, th = theta_deg * deg;
+    int a;
+    for (a = 0; a < 3; a++) {
+        double ext = (double)(v->dims[a] > 1 ? v->dims[a] - 1 : 1) * v->spacing[a];
+        c[a] = v->origin[a] + 0.5 * (double)(v->dims[a] - 1) * v->spacing[a];
+        r2 += 0.25 * ext * ext;
+    }
+    /* Far: the bounding sphere fits the 30 degree field of view. */
+    dist = sqrt(r2) / sin(0.5 * 30.0 * deg);
+    eye[0] = c[0] + dist * sin(ph) * cos(th);
+    eye[1] = c[1] + dist * sin(ph) * sin(th);
+    eye[2] = c[2] + dist * cos(ph);
+    for (a = 0; a < 3; a++) target[a] = c[a];
+    up[0] = 0.0; up[1] = 0.0; up[2] = 1.0;
+    if (fabs(sin(ph)) < 1e-6) { up[1] = 1.0; up[2] = 0.0; }
+    *fovy_deg = zoom == 1.0 ? 30.0 : 2.0 * atan(tan(0.5 * 30.0 * deg) / zoom) / deg;
 }
 
 void isocast__camera_ray(const isocast__camera *cam, double px, double py, double org[3], double dir[3])

@@ -1,5 +1,6 @@
-/* framebuffer.c - the output channels of a renderer, and their copy-out. */
-#include "isocast_internal.h"
+/* framebuffer.c - the output channels of a renderer: their storage, the
+ * miss value of each, their read-out and the 16-bit depth image. */
+#include "render_internal.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -60,7 +61,7 @@ void isocast__fb_free(isocast__framebuffer *fb)
     memset(fb, 0, sizeof *fb);
 }
 
-void isocast__fb_clear_pixel(isocast__framebuffer *fb, size_t i, const uint8_t background[4])
+void isocast__fb_clear_pixel(const isocast__framebuffer *fb, size_t i, const uint8_t background[4])
 {
     if (fb->rgba) memcpy(fb->rgba + 4 * i, background, 4);
     if (fb->depth) fb->depth[i] = INFINITY;
@@ -69,4 +70,36 @@ void isocast__fb_clear_pixel(isocast__framebuffer *fb, size_t i, const uint8_t b
     if (fb->position) fb->position[3 * i] = fb->position[3 * i + 1] = fb->position[3 * i + 2] = 0.0f;
     if (fb->surface) fb->surface[i] = -1;
     if (fb->mask) fb->mask[i] = 0;
+}
+
+const void *isocast__fb_channel(const isocast__framebuffer *fb, isocast_channel channel)
+{
+    switch (channel) {
+    case ISOCAST_CHANNEL_COLOR:      return fb->rgba;
+    case ISOCAST_CHANNEL_DEPTH:      return fb->depth;
+    case ISOCAST_CHANNEL_NORMAL:     return fb->normal;
+    case ISOCAST_CHANNEL_CELL:       return fb->cell;
+    case ISOCAST_CHANNEL_POSITION:   return fb->position;
+    case ISOCAST_CHANNEL_SURFACE_ID: return fb->surface;
+    case ISOCAST_CHANNEL_HIT_MASK:   return fb->mask;
+    }
+    return NULL;
+}
+
+void isocast__fb_depth16(const isocast__framebuffer *fb, uint16_t *gray)
+{
+    size_t i, n = (size_t)fb->width * fb->height;
+    float lo = INFINITY, hi = -INFINITY;
+    for (i = 0; i < n; i++) {
+        float d = fb->depth[i];
+        if (d == INFINITY) continue;
+        if (d < lo) lo = d;
+        if (d > hi) hi = d;
+    }
+    /* Near hits bright, far hits dark, no hit black. */
+    for (i = 0; i < n; i++) {
+        float d = fb->depth[i];
+        if (d == INFINITY) { gray[i] = 0; continue; }
+        gray[i] = hi > lo ? (uint16_t)(65535.0 - 65534.0 * (double)(d - lo) / (double)(hi - lo)) : 65535;
+    }
 }

@@ -20,35 +20,66 @@
 #undef REAL
 #undef FN
 
+/* The accuracy levels: the one table of what each names. */
+static const struct { int level, method, steps; } levels[] = {
+    {ISOCAST_ACCURACY_FAST,     ISOCAST_INTERSECT_NEUBAUER, 1},
+    {ISOCAST_ACCURACY_BALANCED, ISOCAST_INTERSECT_MARMITT,  2},
+    {ISOCAST_ACCURACY_EXACT,    ISOCAST_INTERSECT_MARMITT,  0},
+};
+
 void isocast__solver_for_level(isocast__solver *sv, int level)
 {
-    switch (level) {
-    case ISOCAST_ACCURACY_FAST:  sv->method = ISOCAST_INTERSECT_NEUBAUER; sv->steps = 1; break;
-    case ISOCAST_ACCURACY_EXACT: sv->method = ISOCAST_INTERSECT_MARMITT; sv->steps = 0; break;
-    default:                     sv->method = ISOCAST_INTERSECT_MARMITT; sv->steps = 2; break;
+    size_t i, pick = 1;                                  /* unknown: balanced */
+    for (i = 0; i < sizeof levels / sizeof levels[0]; i++)
+        if (levels[i].level == level) pick = i;
+    sv->method = levels[pick].method;
+    sv->steps = levels[pick].steps;
+}
+
+int isocast__level_of_solver(int method, int steps)
+{
+    size_t i;
+    for (i = 0; i < sizeof levels / sizeof levels[0]; i++)
+        if (levels[i].method == method && levels[i].steps == steps) return levels[i].level;
+    return 0;
+}
+
+/* The corners in float.  The isovalue is already subtracted in double.
+ * Outside 2^-60..2^60 the float cubic's squares would underflow or overflow,
+ * so such corners are first scaled by a power of two that brings the largest
+ * near 1: no sign and no root changes. */
+static void corners_to_float(const double g[8], float gf[8])
+{
+    double m = 0.0;
+    int i, ex;
+    for (i = 0; i < 8; i++) if (fabs(g[i]) > m) m = fabs(g[i]);
+    if (m > 0x1p-60 && m < 0x1p60) {
+        for (i = 0; i < 8; i++) gf[i] = (float)g[i];     /* the common case: safe as it is */
+    } else {
+        double scale;
+        (void)frexp(m, &ex);
+        scale = m > 0.0 ? ldexp(1.0, -ex) : 1.0;
+        for (i = 0; i < 8; i++) gf[i] = (float)(g[i] * scale);
     }
+}
+
+int isocast__class_at(const double g[8], const double p[3], const isocast__solver *sv)
+{
+    if (sv->precision == ISOCAST_PRECISION_FLOAT) {
+        float gf[8];
+        corners_to_float(g, gf);
+        return trilerp_f(gf, (float)p[0], (float)p[1], (float)p[2]) >= 0.0f;
+    }
+    return trilerp_d(g, p[0], p[1], p[2]) >= 0.0;
 }
 
 int isocast__intersect_cell(const double g[8], const double a[3], const double e[3], int ref_inside,
                             const isocast__solver *sv, isocast__cell_hit *hit)
 {
     if (sv->precision == ISOCAST_PRECISION_FLOAT) {
-        /* The isovalue is already subtracted in double.  Outside 2^-60..2^60
-         * the float cubic's squares would underflow or overflow, so such
-         * corners are first scaled by a power of two that brings the largest
-         * near 1: no sign and no root changes. */
         float gf[8], af[3], ef[3];
-        double m = 0.0;
-        int i, ex;
-        for (i = 0; i < 8; i++) if (fabs(g[i]) > m) m = fabs(g[i]);
-        if (m > 0x1p-60 && m < 0x1p60) {
-            for (i = 0; i < 8; i++) gf[i] = (float)g[i];     /* the common case: safe as it is */
-        } else {
-            double scale;
-            (void)frexp(m, &ex);
-            scale = m > 0.0 ? ldexp(1.0, -ex) : 1.0;
-            for (i = 0; i < 8; i++) gf[i] = (float)(g[i] * scale);
-        }
+        int i;
+        corners_to_float(g, gf);
         for (i = 0; i < 3; i++) { af[i] = (float)a[i]; ef[i] = (float)e[i]; }
         return solve_f(gf, af, ef, ref_inside, sv, hit);
     }
@@ -61,8 +92,7 @@ void isocast__refine_hit(isocast__hit *hit)
     isocast__cell_hit ch;
     int i;
     if (hit->cap >= 0 || !(hit->tb > hit->ta)) return;
-    sv.method = ISOCAST_INTERSECT_MARMITT;
-    sv.steps = 0;
+    isocast__solver_for_level(&sv, ISOCAST_ACCURACY_EXACT);
     sv.precision = ISOCAST_PRECISION_DOUBLE;
     if (!isocast__intersect_cell(hit->g, hit->a, hit->e, hit->ref, &sv, &ch)) return;
     hit->t = hit->ta + ch.s * (hit->tb - hit->ta);

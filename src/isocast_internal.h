@@ -182,6 +182,18 @@ static inline uint32_t isocast__popcount8(uint32_t m)
     return (m + (m >> 4)) & 0x0fu;
 }
 
+/* ---- bono.c: one step down the BONO tree -------------------------------------------
+ * The split planes of node nd (cells along axis a; has[a] = 0 where the node
+ * spans one block column, which it never splits).                            */
+static inline void isocast__bono_split(const isocast__bono_node *nd, uint32_t block, int has[3], double plane[3])
+{
+    int a;
+    for (a = 0; a < 3; a++) {
+        has[a] = nd->l2[a] > 0;
+        plane[a] = has[a] ? (double)((nd->org[a] + (1u << (nd->l2[a] - 1))) * block) : 0.0;
+    }
+}
+
 struct isocast_index {
     isocast__refcount   rc;
     isocast_volume     *volume;
@@ -206,6 +218,22 @@ struct isocast_index {
  * cells) by octant; for B = 8, the 8 children (4^3 cells) by octant, then for
  * child c its 8 leaves at 8 + 8c + octant.                                  */
 
+/* The child of node nd in octant oct (a bit of nd->mask): a block (returns 1,
+ * its grid coordinates in b and its linear id in *id) or a node (returns 0,
+ * its index in *child).  Children are stored consecutively by octant.     */
+static inline int isocast__bono_child(const isocast_index *x, const isocast__bono_node *nd, int oct, uint32_t b[3],
+                                      uint64_t *id, uint32_t *child)
+{
+    if (nd->first == ISOCAST__BLOCK_CHILDREN) {
+        int a;
+        for (a = 0; a < 3; a++) b[a] = nd->org[a] + (uint32_t)((oct >> a) & 1);
+        *id = (uint64_t)b[0] + (uint64_t)x->nb[0] * ((uint64_t)b[1] + (uint64_t)x->nb[1] * b[2]);
+        return 1;
+    }
+    *child = nd->first + isocast__popcount8(nd->mask & ((1u << oct) - 1u));
+    return 0;
+}
+
 /* Builds block ranges and nibbles (blocks.c). */
 isocast_status isocast__blocks_build(isocast_index *x, uint32_t num_threads);
 /* Builds the BONO tree over the blocks (bono.c). */
@@ -223,6 +251,25 @@ static inline int isocast__range_hits(isocast__range r, isocast__iso_codes c)
 {
     return (int32_t)r.lo <= c.hi && (int32_t)r.hi >= c.lo && r.lo <= r.hi;
 }
+/* The frame's isovalues and their code intervals: what a range must overlap
+ * to hold a candidate.  n == 1 is the single-isovalue traversal.           */
+#define ISOCAST__MAX_ISOS 8
+typedef struct isocast__isoset {
+    int      n;
+    double   v[ISOCAST__MAX_ISOS];
+    isocast__iso_codes codes[ISOCAST__MAX_ISOS];
+} isocast__isoset;
+
+void isocast__isoset_init(isocast__isoset *set, const isocast_index *x, const double *isos, int n);
+/* 1 if the range may hold any of the isovalues. */
+static inline int isocast__isoset_range_hits(const isocast__isoset *set, isocast__range r)
+{
+    int j;
+    for (j = 0; j < set->n; j++)
+        if (isocast__range_hits(r, set->codes[j])) return 1;
+    return 0;
+}
+
 /* Nibble interval [lo, hi] that a block's child must overlap to hold iso. */
 typedef struct isocast__iso_nibbles { int32_t lo, hi; } isocast__iso_nibbles;
 static inline isocast__iso_nibbles isocast__iso_to_nibbles(isocast__range br, isocast__iso_codes c)
@@ -242,6 +289,14 @@ static inline int isocast__nibble_hits(uint8_t nib, isocast__iso_nibbles n)
     int32_t lo = (int32_t)(nib & 15u), hi = (int32_t)(nib >> 4);
     return lo <= n.hi && hi >= n.lo && lo <= hi;
 }
+/* 1 if a child nibble of a block with range br may hold any of the isovalues. */
+static inline int isocast__isoset_nibble_hits(const isocast__isoset *set, isocast__range br, uint8_t nib)
+{
+    int j;
+    for (j = 0; j < set->n; j++)
+        if (isocast__nibble_hits(nib, isocast__iso_to_nibbles(br, set->codes[j]))) return 1;
+    return 0;
+}
 /* Decoded value range of codes (for tests and Phase I statistics). */
 static inline double isocast__code_value(const isocast_index *x, int32_t code)
 {
@@ -260,6 +315,11 @@ typedef struct isocast__camera {
 isocast_status isocast__camera_setup(isocast__camera *cam, int projection, const double eye[3],
                                      const double target[3], const double up[3], double fovy_deg,
                                      double ortho_height, uint32_t width, uint32_t height);
+/* The paper's test views: the eye on a sphere around the volume centre at
+ * zenith phi and azimuth theta (degrees, z the zenith axis), far enough for
+ * the bounding sphere to fit a 30 degree field of view at zoom 1.          */
+void isocast__orbit(const isocast_volume *v, double phi_deg, double theta_deg, double zoom, double eye[3],
+                    double target[3], double up[3], double *fovy_deg);
 /* World ray through the centre of pixel (px, py), row 0 at the top; |dir| = 1. */
 void isocast__camera_ray(const isocast__camera *cam, double px, double py, double org[3], double dir[3]);
 
@@ -282,7 +342,10 @@ typedef struct isocast__solver {
     int precision;     /* isocast_precision */
 } isocast__solver;
 
+/* The accuracy levels <-> (method, steps), one table both ways; the level of
+ * a pair that is none of them is 0. */
 void isocast__solver_for_level(isocast__solver *sv, int level);
+int isocast__level_of_solver(int method, int steps);
 
 /* Face-consistent trilinear evaluation: lerps along x, then y, then z. */
 static inline double isocast__trilerp(const double c[8], double u, double v, double w)
@@ -295,6 +358,10 @@ static inline double isocast__trilerp(const double c[8], double u, double v, dou
     double y1 = (1.0 - v) * x01 + v * x11;
     return (1.0 - w) * y0 + w * y1;
 }
+
+/* The class (1 inside: g >= 0) of the interpolant of g at local point p, in
+ * the solver's precision: exactly what the solver finds at a segment's start. */
+int isocast__class_at(const double g[8], const double p[3], const isocast__solver *sv);
 
 /* Returns 1 and fills *hit when the class changes within the segment. */
 int isocast__intersect_cell(const double g[8], const double a[3], const double e[3],
@@ -335,16 +402,11 @@ typedef struct isocast__hit {
  * the origins of secondary rays, whatever level found the hit. */
 void isocast__refine_hit(isocast__hit *hit);
 
-#define ISOCAST__MAX_ISOS 8
 #define ISOCAST__MAX_CLIP 6
 
 typedef struct isocast__trace_ctx {
     const isocast_index *index;
-    double   iso;                 /* the first isovalue */
-    isocast__iso_codes codes;
-    int      niso;                /* 1: the single-isovalue traversal */
-    double   isos[ISOCAST__MAX_ISOS];
-    isocast__iso_codes codes_v[ISOCAST__MAX_ISOS];
+    isocast__isoset isos;         /* isos.n == 1: the single-isovalue traversal */
     int      nclip;               /* world clip planes n.p + d >= 0 keep p */
     double   clip[ISOCAST__MAX_CLIP + 1][4];
     int      clip_box;            /* clip[nclip..]: the box, as min/max in box_lo/hi */
@@ -355,8 +417,6 @@ typedef struct isocast__trace_ctx {
 
 /* A context for one isovalue, no clipping, the balanced solver in double. */
 void isocast__trace_ctx_init(isocast__trace_ctx *ctx, const isocast_index *x, double iso, isocast__counters *count);
-/* Fills the isovalue fields of ctx (n >= 1). */
-void isocast__trace_set_isos(isocast__trace_ctx *ctx, const isocast_index *x, const double *isos, int n);
 /* Moves the ray's start to t (continuing past a translucent layer): new
  * reference classes from the interpolant at t.  Returns 0 if nothing is left. */
 int isocast__ray_restart(const isocast__trace_ctx *ctx, isocast__ray *ray, double t);
@@ -406,7 +466,6 @@ typedef struct isocast__lists {
     uint32_t  packet, pw, ph, k;
     uint16_t *count;              /* per packet */
     isocast__entry *entries;      /* per packet, k slots */
-    uint32_t *resume;             /* block at which the list became full */
     size_t    capacity;           /* packets * k allocated */
     size_t    packets_capacity;
 } isocast__lists;
@@ -414,9 +473,7 @@ typedef struct isocast__lists {
 typedef struct isocast__phase1 {
     const isocast_index   *index;
     const isocast__camera *cam;
-    isocast__iso_codes     codes;
-    int                    niso;          /* a block is a candidate if it holds any */
-    isocast__iso_codes     codes_v[ISOCAST__MAX_ISOS];
+    const isocast__isoset *isos;          /* a block is a candidate if it holds any */
     isocast__lists        *lists;
     uint32_t row0, row1;          /* this thread's packet rows [row0, row1) */
     int      half_blocks;         /* adaptive: list the half-size children */
@@ -424,6 +481,8 @@ typedef struct isocast__phase1 {
     double   F[3], R[3], U[3], f0, r0, u0;
     double   eye_idx[3];
     uint64_t nodes_visited, blocks_projected;
+    const int *cancel;            /* atomic flag, checked every 1024 nodes (may be NULL) */
+    int      stopped;
 } isocast__phase1;
 
 isocast_status isocast__lists_reserve(isocast__lists *l, uint32_t width, uint32_t height, uint32_t packet, uint32_t k);
@@ -435,39 +494,15 @@ void isocast__phase1_run(isocast__phase1 *p, uint32_t row0, uint32_t row1);
 /* Pixels per projected block edge at the volume centre: drives the adaptive size. */
 double isocast__block_pixels(const isocast_index *x, const isocast__camera *cam);
 
-/* ---- cast.c: Phase II of the hybrid method ------------------------------------------ */
+/* Phase II of the hybrid method is cast.c (render_internal.h); its counters: */
 typedef struct isocast__hybrid_counters {
     uint64_t miss_after_partial, miss_after_full, resumed;
 } isocast__hybrid_counters;
 
-int isocast__cast_list(const isocast__trace_ctx *ctx, const isocast__ray *ray, const isocast__entry *entries,
-                       uint32_t n, int full, isocast__hit *hit, isocast__hybrid_counters *hc);
-
-/* ---- schedule.c: Z-ordered tiles and the paper's W/2, W/4, ... groups ---------------- */
-typedef struct isocast__schedule {
-    uint32_t  tiles_x, tiles_y, n, curve;
-    uint32_t *order;              /* tile indices along the curve */
-    uint32_t *weight;             /* per tile index */
-    uint32_t *group_end;          /* group g covers order[group_end[g-1] .. group_end[g]) */
-    uint32_t  ngroups;
-} isocast__schedule;
-
-isocast_status isocast__schedule_tiles(isocast__schedule *s, uint32_t tiles_x, uint32_t tiles_y, uint32_t curve);
-isocast_status isocast__schedule_groups(isocast__schedule *s, uint32_t p);
-void isocast__schedule_free(isocast__schedule *s);
-
-/* ---- shade.c ------------------------------------------------------------------------- */
-typedef struct isocast__shade_params {
-    int    normal_method;
-    double surface[3];
-    double ambient;
-} isocast__shade_params;
-
+/* ---- shade.c (the rest of it: render_internal.h) ------------------------------------ */
 /* World-space unit normal at a hit, facing against the ray direction. */
 void isocast__hit_normal(const isocast_index *x, int method, const isocast__hit *hit,
                          const double dir_world[3], float n_out[3]);
-void isocast__shade_diffuse(const isocast__shade_params *sp, const float n[3], const double dir_world[3],
-                            uint8_t rgba[4]);
 
 /* ---- effects.c: the shading a scene asks for, beyond the base diffuse headlight ------ */
 #define ISOCAST__MAX_LIGHTS 8
@@ -520,29 +555,6 @@ void isocast__pool_destroy(isocast__pool *p);
 /* One-shot parallel loop for builders: fn(ctx, begin, end) over [0, n). */
 typedef void (*isocast__range_fn)(void *ctx, uint64_t begin, uint64_t end);
 isocast_status isocast__parallel_for(uint64_t n, uint32_t num_threads, isocast__range_fn fn, void *ctx);
-
-/* ---- framebuffer.c ------------------------------------------------------------------------ */
-typedef struct isocast__framebuffer {
-    uint32_t  width, height;
-    int       channels;           /* bitmask of ISOCAST_CHANNEL_BIT(...) held */
-    uint8_t  *rgba;
-    float    *depth;
-    float    *normal;
-    uint32_t *cell;
-    float    *position;
-    int32_t  *surface;
-    uint8_t  *mask;
-} isocast__framebuffer;
-
-#define ISOCAST__ALL_CHANNELS (ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_COLOR) | \
-    ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_DEPTH) | ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_NORMAL) | \
-    ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_CELL) | ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_POSITION) | \
-    ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_SURFACE_ID) | ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_HIT_MASK))
-
-isocast_status isocast__fb_resize(isocast__framebuffer *fb, uint32_t w, uint32_t h, int channels);
-void isocast__fb_free(isocast__framebuffer *fb);
-/* Writes one pixel's outputs; hit == NULL for a miss. */
-void isocast__fb_clear_pixel(isocast__framebuffer *fb, size_t i, const uint8_t background[4]);
 
 /* ---- png.c ----------------------------------------------------------------------------------- */
 isocast_status isocast__png_write_rgba8(const char *path, uint32_t w, uint32_t h, const uint8_t *rgba);

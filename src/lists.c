@@ -12,9 +12,9 @@
  *  - Front to back is the octant order relative to the eye (perspective) or
  *    the view direction (orthographic): XOR with the near child.  Every ray
  *    from the eye meets the children it crosses in this order.
- *  - A full list records the block that filled it; Phase II resumes the
- *    standard traversal at the exit of the last listed block its ray crossed,
- *    which continues exactly after that block in the front-to-back order.
+ *  - A full list that yields no hit resumes the standard traversal at the
+ *    exit of the last listed block its ray crossed (cast.c), which continues
+ *    exactly after that block in the front-to-back order.
  *  - Adaptive block size: when a block edge spans more than a threshold of
  *    pixels (close views), the block's half-size octree children are listed
  *    instead of the block (see isocast__block_pixels and the renderer).     */
@@ -35,12 +35,8 @@ isocast_status isocast__lists_reserve(isocast__lists *l, uint32_t width, uint32_
     slots = packets * k;
     if (packets > l->packets_capacity) {
         uint16_t *c = (uint16_t *)realloc(l->count, packets * sizeof *c);
-        uint32_t *r;
         if (!c) return isocast__fail(ISOCAST_ERR_OUT_OF_MEMORY, "packet lists");
         l->count = c;
-        r = (uint32_t *)realloc(l->resume, packets * sizeof *r);
-        if (!r) return isocast__fail(ISOCAST_ERR_OUT_OF_MEMORY, "packet lists");
-        l->resume = r;
         l->packets_capacity = packets;
     }
     if (slots > l->capacity) {
@@ -56,7 +52,6 @@ void isocast__lists_free(isocast__lists *l)
 {
     free(l->count);
     free(l->entries);
-    free(l->resume);
     memset(l, 0, sizeof *l);
 }
 
@@ -69,9 +64,7 @@ void isocast__phase1_setup(isocast__phase1 *p, const isocast_index *x, const iso
     memset(p, 0, sizeof *p);
     p->index = x;
     p->cam = cam;
-    p->codes = isos->codes;
-    p->niso = isos->niso;
-    memcpy(p->codes_v, isos->codes_v, sizeof p->codes_v);
+    p->isos = &isos->isos;
     p->lists = lists;
     p->half_blocks = half_blocks;
     /* world = origin + idx * spacing, so each image coordinate is affine in idx */
@@ -104,25 +97,6 @@ double isocast__block_pixels(const isocast_index *x, const isocast__camera *cam)
 }
 
 typedef struct { int32_t x0, y0, x1, y1; } rect;
-
-/* Candidates hold any of the frame's isovalues (one compare for one isovalue). */
-static int range_hits(const isocast__phase1 *p, isocast__range r)
-{
-    int j;
-    if (p->niso <= 1) return isocast__range_hits(r, p->codes);
-    for (j = 0; j < p->niso; j++)
-        if (isocast__range_hits(r, p->codes_v[j])) return 1;
-    return 0;
-}
-
-static int nibble_hits(const isocast__phase1 *p, isocast__range block, uint8_t nib)
-{
-    int j;
-    if (p->niso <= 1) return isocast__nibble_hits(nib, isocast__iso_to_nibbles(block, p->codes));
-    for (j = 0; j < p->niso; j++)
-        if (isocast__nibble_hits(nib, isocast__iso_to_nibbles(block, p->codes_v[j]))) return 1;
-    return 0;
-}
 
 /* Packet rectangle covering the projection of the cell box [lo, hi]; 0 if
  * nothing of it can be seen in this thread's rows. */
@@ -194,7 +168,7 @@ static int any_open(const isocast__lists *l, const rect *r)
     return 0;
 }
 
-static void append(isocast__lists *l, const rect *r, isocast__entry entry, uint32_t block)
+static void append(isocast__lists *l, const rect *r, isocast__entry entry)
 {
     int32_t x, y;
     for (y = r->y0; y <= r->y1; y++)
@@ -204,7 +178,6 @@ static void append(isocast__lists *l, const rect *r, isocast__entry entry, uint3
             if (n >= l->k) continue;
             l->entries[pk * l->k + n] = entry;
             l->count[pk] = (uint16_t)(n + 1);
-            if ((uint32_t)n + 1u == l->k) l->resume[pk] = block;
         }
 }
 
@@ -232,7 +205,7 @@ static void visit_block(isocast__phase1 *p, uint64_t id, const uint32_t b[3])
     isocast__entry_box(x, b, -1, lo, hi);
     if (!project(p, lo, hi, &r)) return;
     if (!p->half_blocks) {
-        append(p->lists, &r, ISOCAST__ENTRY(b, 0), (uint32_t)id);
+        append(p->lists, &r, ISOCAST__ENTRY(b, 0));
         return;
     }
     if (!any_open(p->lists, &r)) return;
@@ -245,9 +218,9 @@ static void visit_block(isocast__phase1 *p, uint64_t id, const uint32_t b[3])
         first = near_octant(p, has, plane);
         for (i = 0; i < 8; i++) {
             int oct = i ^ first;
-            if (!nibble_hits(p, x->block_range[id], nib[oct])) continue;
+            if (!isocast__isoset_nibble_hits(p->isos, x->block_range[id], nib[oct])) continue;
             isocast__entry_box(x, b, oct, lo, hi);
-            if (project(p, lo, hi, &r)) append(p->lists, &r, ISOCAST__ENTRY(b, 1 + oct), (uint32_t)id);
+            if (project(p, lo, hi, &r)) append(p->lists, &r, ISOCAST__ENTRY(b, 1 + oct));
         }
     }
 }
@@ -260,29 +233,29 @@ static void visit_node(isocast__phase1 *p, uint32_t ni)
     int has[3], a, i, first, split = 0;
     double plane[3];
     rect r;
-    p->nodes_visited++;
+    if (p->stopped) return;
+    if ((++p->nodes_visited & 1023u) == 0 && p->cancel && __atomic_load_n(p->cancel, __ATOMIC_RELAXED)) {
+        p->stopped = 1;
+        return;
+    }
+    isocast__bono_split(nd, x->block, has, plane);
     for (a = 0; a < 3; a++) {
         uint64_t l = (uint64_t)nd->org[a] * x->block, h = l + ((uint64_t)x->block << nd->l2[a]);
         lo[a] = (uint32_t)(l < x->cells[a] ? l : x->cells[a]);
         hi[a] = (uint32_t)(h < x->cells[a] ? h : x->cells[a]);
-        has[a] = nd->l2[a] > 0;
         if (has[a]) split |= 1 << a;
-        plane[a] = has[a] ? (double)((nd->org[a] + (1u << (nd->l2[a] - 1))) * x->block) : 0.0;
     }
     if (!project(p, lo, hi, &r) || !any_open(p->lists, &r)) return;
     first = near_octant(p, has, plane);
     for (i = 0; i < 8; i++) {
         int oct = i ^ first;
+        uint32_t b[3], child;
+        uint64_t id;
         if ((oct & ~split) || !(nd->mask & (1u << oct))) continue;
-        if (nd->first == ISOCAST__BLOCK_CHILDREN) {
-            uint32_t b[3];
-            uint64_t id;
-            for (a = 0; a < 3; a++) b[a] = nd->org[a] + (uint32_t)((oct >> a) & 1);
-            id = isocast__block_id(x, b[0], b[1], b[2]);
-            if (range_hits(p, x->block_range[id])) visit_block(p, id, b);
-        } else {
-            uint32_t ci = nd->first + isocast__popcount8(nd->mask & ((1u << oct) - 1u));
-            if (range_hits(p, x->nodes[ci].range)) visit_node(p, ci);
+        if (isocast__bono_child(x, nd, oct, b, &id, &child)) {
+            if (isocast__isoset_range_hits(p->isos, x->block_range[id])) visit_block(p, id, b);
+        } else if (isocast__isoset_range_hits(p->isos, x->nodes[child].range)) {
+            visit_node(p, child);
         }
     }
 }
@@ -294,6 +267,6 @@ void isocast__phase1_run(isocast__phase1 *p, uint32_t row0, uint32_t row1)
     p->row0 = row0;
     p->row1 = row1;
     if (row1 > row0) memset(l->count + (size_t)row0 * l->pw, 0, (size_t)(row1 - row0) * l->pw * sizeof *l->count);
-    if (row1 <= row0 || !x->num_blocks || !range_hits(p, x->nodes[0].range)) return;
+    if (row1 <= row0 || !x->num_blocks || !isocast__isoset_range_hits(p->isos, x->nodes[0].range)) return;
     visit_node(p, 0);
 }

@@ -3,7 +3,7 @@
  * option), weighted by their non-empty lists; the first W/2 of weight cut
  * into p equal contiguous groups, the next W/4 into p more, and so on, so the
  * groups shrink towards the end and the last ones balance the threads.      */
-#include "isocast_internal.h"
+#include "render_internal.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -70,6 +70,21 @@ isocast_status isocast__schedule_tiles(isocast__schedule *s, uint32_t tiles_x, u
     s->n = n;
     s->curve = curve;
     return ISOCAST_OK;
+}
+
+void isocast__schedule_weigh(isocast__schedule *s, const isocast__lists *l, uint32_t tile, uint64_t counts[3])
+{
+    uint32_t per = tile / l->packet ? tile / l->packet : 1, t;
+    for (t = 0; t < s->n; t++) {
+        uint32_t c0 = (t % s->tiles_x) * per, r0 = (t / s->tiles_x) * per, x, y, w = 0;
+        for (y = r0; y < r0 + per && y < l->ph; y++)
+            for (x = c0; x < c0 + per && x < l->pw; x++) {
+                uint16_t n = l->count[(size_t)y * l->pw + x];
+                w += n > 0;
+                counts[n == 0 ? 0 : (n == l->k ? 2 : 1)]++;
+            }
+        s->weight[t] = w;
+    }
 }
 
 isocast_status isocast__schedule_groups(isocast__schedule *s, uint32_t p)

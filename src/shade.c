@@ -1,5 +1,10 @@
-/* shade.c - normals at hits and the diffuse headlight. */
-#include "isocast_internal.h"
+/* shade.c - one hit -> colour: the normal methods and the cut-face normal,
+ * the diffuse headlight of the base frame, the background and its gradient,
+ * fog, and the one 8-bit quantiser (render_internal.h).  The lights,
+ * shadows and AO of richer scenes are effects.c.                            */
+#include "render_internal.h"
+
+#include <string.h>
 
 /* The interpolant at an index-space point, clamped to the domain; 0 if its cell is empty. */
 static int value_at(const isocast_index *x, const double p[3], double *out)
@@ -97,18 +102,90 @@ void isocast__hit_normal(const isocast_index *x, int method, const isocast__hit 
     for (a = 0; a < 3; a++) n_out[a] = (float)((dd > 0.0 ? -g[a] : g[a]) / len);
 }
 
-void isocast__shade_diffuse(const isocast__shade_params *sp, const float n[3], const double dir[3],
-                            uint8_t rgba[4])
+void isocast__shading_init(isocast__shading *sh, const isocast__settings *s, int gradient, int fog)
+{
+    int a;
+    memset(sh, 0, sizeof *sh);
+    sh->normal_method = s->normal_method;
+    sh->ambient = s->ambient;
+    for (a = 0; a < 3; a++) {
+        sh->surface[a] = s->surface[a];
+        sh->background[a] = s->background[a];
+        sh->bg_bottom[a] = s->bg_bottom[a];
+        sh->fog_color[a] = s->fog_color[a];
+        sh->background8[a] = isocast__to8(s->background[a]);
+    }
+    sh->background8[3] = 0;
+    sh->gradient = gradient;
+    sh->fog = fog;
+    sh->fog_start = s->fog_start;
+    sh->fog_end = s->fog_end;
+    sh->height = (uint32_t)s->height;
+}
+
+void isocast__surface_normal(const isocast_index *x, const isocast__shading *sh, const isocast__effects *fx,
+                             const isocast__hit *hit, const double dir[3], float n[3])
+{
+    double c[3], len, dd;
+    int a;
+    if (hit->cap < 0) {
+        isocast__hit_normal(x, sh->normal_method, hit, dir, n);
+        return;
+    }
+    /* a cut face: the clip plane's normal, or the clip box face's axis */
+    if (hit->cap < ISOCAST__MAX_CLIP) for (a = 0; a < 3; a++) c[a] = fx->clip[hit->cap][a];
+    else for (a = 0; a < 3; a++) c[a] = a == hit->cap - ISOCAST__MAX_CLIP ? 1.0 : 0.0;
+    len = sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+    dd = c[0] * dir[0] + c[1] * dir[1] + c[2] * dir[2];
+    for (a = 0; a < 3; a++) n[a] = (float)((dd > 0.0 ? -c[a] : c[a]) / (len > 0.0 ? len : 1.0));
+}
+
+void isocast__shade_diffuse(const isocast__shading *sh, const float n[3], const double dir[3], uint8_t rgba[4])
 {
     double lambert = -(n[0] * dir[0] + n[1] * dir[1] + n[2] * dir[2]);
     double k;
     int i;
     if (lambert < 0.0) lambert = 0.0;
-    k = sp->ambient + (1.0 - sp->ambient) * lambert;
-    for (i = 0; i < 3; i++) {
-        double c = sp->surface[i] * k;
-        c = c <= 0.0 ? 0.0 : (c >= 1.0 ? 1.0 : c);
-        rgba[i] = (uint8_t)(c * 255.0 + 0.5);
-    }
+    k = sh->ambient + (1.0 - sh->ambient) * lambert;
+    for (i = 0; i < 3; i++) rgba[i] = isocast__to8(sh->surface[i] * k);
     rgba[3] = 255;
+}
+
+/* The background colour of row py (a vertical gradient when asked). */
+static void background_rgb(const isocast__shading *sh, uint32_t py, double bg[3])
+{
+    double w = sh->height > 1 ? (double)py / (double)(sh->height - 1) : 0.0;
+    int a;
+    for (a = 0; a < 3; a++)
+        bg[a] = sh->gradient ? (1.0 - w) * sh->background[a] + w * sh->bg_bottom[a] : sh->background[a];
+}
+
+void isocast__shade_background(const isocast__shading *sh, uint32_t py, uint8_t rgba[4])
+{
+    double bg[3];
+    int a;
+    if (!sh->gradient) {
+        memcpy(rgba, sh->background8, 4);
+        return;
+    }
+    background_rgb(sh, py, bg);
+    for (a = 0; a < 3; a++) rgba[a] = isocast__to8(bg[a]);
+    rgba[3] = 255;                                /* a gradient is an opaque backdrop */
+}
+
+void isocast__shade_finish(const isocast__shading *sh, const double acc[3], double acc_a, double t, uint32_t py,
+                           uint8_t rgba[4])
+{
+    double bg[3], fog = 0.0;
+    int a;
+    if (sh->fog) {
+        fog = (t - sh->fog_start) / (sh->fog_end - sh->fog_start);
+        fog = fog < 0.0 ? 0.0 : (fog > 1.0 ? 1.0 : fog);
+    }
+    background_rgb(sh, py, bg);
+    for (a = 0; a < 3; a++) {
+        double c = (1.0 - fog) * acc[a] + fog * acc_a * sh->fog_color[a];
+        rgba[a] = isocast__to8(c + (1.0 - acc_a) * bg[a]);
+    }
+    rgba[3] = sh->gradient ? 255 : isocast__to8(acc_a);
 }

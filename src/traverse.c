@@ -55,16 +55,6 @@ static int split_segments(const isocast__ray *ray, const int has[3], const doubl
     return n;
 }
 
-static const uint8_t popcount8[256] = {
-#define ISOCAST__P2(n) n, n + 1, n + 1, n + 2
-#define ISOCAST__P4(n) ISOCAST__P2(n), ISOCAST__P2(n + 1), ISOCAST__P2(n + 1), ISOCAST__P2(n + 2)
-#define ISOCAST__P6(n) ISOCAST__P4(n), ISOCAST__P4(n + 1), ISOCAST__P4(n + 1), ISOCAST__P4(n + 2)
-    ISOCAST__P6(0), ISOCAST__P6(1), ISOCAST__P6(1), ISOCAST__P6(2)
-#undef ISOCAST__P2
-#undef ISOCAST__P4
-#undef ISOCAST__P6
-};
-
 /* Local coordinate of the ray at t in the cell starting at c along axis a,
  * snapped to the face when t is that face's crossing time. */
 static double local_coord(const isocast__ray *ray, int a, uint32_t c, double t)
@@ -89,9 +79,9 @@ static int cell_all_finite(const double c[8])
 /* ---- the template, for one isovalue and for several --------------------------- */
 #define ISOCAST__MULTI 0
 #define FN(name) name##_single
-#define RANGE_HITS(r) isocast__range_hits((r), ctx->codes)
+#define RANGE_HITS(r) isocast__range_hits((r), ctx->isos.codes[0])
 #define NIBS isocast__iso_nibbles
-#define NIBS_INIT(n, br) ((n) = isocast__iso_to_nibbles((br), ctx->codes))
+#define NIBS_INIT(n, br) ((n) = isocast__iso_to_nibbles((br), ctx->isos.codes[0]))
 #define NIB_HITS(nib, n) isocast__nibble_hits((nib), *(n))
 #include "traverse_impl.h"
 #undef ISOCAST__MULTI
@@ -101,33 +91,26 @@ static int cell_all_finite(const double c[8])
 #undef NIBS_INIT
 #undef NIB_HITS
 
+/* Several isovalues: a block's nibble intervals per isovalue, computed once per block. */
 typedef struct multi_nibbles { isocast__iso_nibbles n[ISOCAST__MAX_ISOS]; } multi_nibbles;
-
-static int multi_range_hits(const isocast__trace_ctx *ctx, isocast__range r)
-{
-    int j;
-    for (j = 0; j < ctx->niso; j++)
-        if (isocast__range_hits(r, ctx->codes_v[j])) return 1;
-    return 0;
-}
 
 static void multi_nibbles_init(const isocast__trace_ctx *ctx, multi_nibbles *m, isocast__range br)
 {
     int j;
-    for (j = 0; j < ctx->niso; j++) m->n[j] = isocast__iso_to_nibbles(br, ctx->codes_v[j]);
+    for (j = 0; j < ctx->isos.n; j++) m->n[j] = isocast__iso_to_nibbles(br, ctx->isos.codes[j]);
 }
 
 static int multi_nibble_hits(const isocast__trace_ctx *ctx, uint8_t nib, const multi_nibbles *m)
 {
     int j;
-    for (j = 0; j < ctx->niso; j++)
+    for (j = 0; j < ctx->isos.n; j++)
         if (isocast__nibble_hits(nib, m->n[j])) return 1;
     return 0;
 }
 
 #define ISOCAST__MULTI 1
 #define FN(name) name##_multi
-#define RANGE_HITS(r) multi_range_hits(ctx, (r))
+#define RANGE_HITS(r) isocast__isoset_range_hits(&ctx->isos, (r))
 #define NIBS multi_nibbles
 #define NIBS_INIT(n, br) multi_nibbles_init(ctx, &(n), (br))
 #define NIB_HITS(nib, n) multi_nibble_hits(ctx, (nib), (n))
@@ -144,76 +127,67 @@ static int multi_nibble_hits(const isocast__trace_ctx *ctx, uint8_t nib, const m
 int isocast__trace_block(const isocast__trace_ctx *ctx, const isocast__ray *ray, uint64_t id,
                          const uint32_t c[3], double t0, double t1, isocast__hit *hit)
 {
-    return ctx->niso > 1 ? isocast__trace_block_multi(ctx, ray, id, c, t0, t1, hit)
+    return ctx->isos.n > 1 ? isocast__trace_block_multi(ctx, ray, id, c, t0, t1, hit)
                          : isocast__trace_block_single(ctx, ray, id, c, t0, t1, hit);
 }
 
 int isocast__trace_sub(const isocast__trace_ctx *ctx, const isocast__ray *ray, uint64_t id, int oct,
                        const uint32_t c[3], double t0, double t1, isocast__hit *hit)
 {
-    return ctx->niso > 1 ? isocast__trace_sub_multi(ctx, ray, id, oct, c, t0, t1, hit)
+    return ctx->isos.n > 1 ? isocast__trace_sub_multi(ctx, ray, id, oct, c, t0, t1, hit)
                          : isocast__trace_sub_single(ctx, ray, id, oct, c, t0, t1, hit);
 }
 
 int isocast__trace_standard(const isocast__trace_ctx *ctx, const isocast__ray *ray, isocast__hit *hit)
 {
-    return ctx->niso > 1 ? isocast__trace_standard_multi(ctx, ray, hit)
+    return ctx->isos.n > 1 ? isocast__trace_standard_multi(ctx, ray, hit)
                          : isocast__trace_standard_single(ctx, ray, hit);
 }
 
 int isocast__trace_from(const isocast__trace_ctx *ctx, const isocast__ray *ray, double t_start, isocast__hit *hit)
 {
-    return ctx->niso > 1 ? isocast__trace_from_multi(ctx, ray, t_start, hit)
+    return ctx->isos.n > 1 ? isocast__trace_from_multi(ctx, ray, t_start, hit)
                          : isocast__trace_from_single(ctx, ray, t_start, hit);
 }
 
-/* Class of the interpolant at the ray's start t0 (outside if its cell is
- * empty), as ref_inside for the first isovalue and ref_mask for all. */
+/* Class at the ray's start t0 (outside if its cell is empty), as ref_inside
+ * for the first isovalue and ref_mask for all: the cell solver's own
+ * evaluation at the segment start (isovalue subtracted first, in the
+ * solver's precision), so a ray that starts on the surface agrees with the
+ * first cell it tests. */
 static void start_class(const isocast__trace_ctx *ctx, isocast__ray *ray)
 {
     const isocast_index *x = ctx->index;
-    double c[8], p[3], f;
+    double c[8], g[8], p[3];
     uint32_t cell[3];
-    int a, j;
+    int a, i, j;
     ray->ref_inside = 0;
     ray->ref_mask = 0;
     for (a = 0; a < 3; a++) {
         double q = floor(ray->o[a] + ray->t0 * ray->d[a]);
         if (ray->zero[a]) q = (double)ray->cc[a];
-        if (q < 0.0) q = 0.0;
+        if (!(q >= 0.0)) q = 0.0;
         if (q > (double)x->cells[a] - 1.0) q = (double)x->cells[a] - 1.0;
         cell[a] = (uint32_t)q;
         p[a] = local_coord(ray, a, cell[a], ray->t0);
     }
     isocast__load_cell(x->samples, cell[0], cell[1], cell[2], c);
     if (isocast__type_is_float(x->samples->type) && !cell_all_finite(c)) return;
-    f = isocast__trilerp(c, p[0], p[1], p[2]);
-    ray->ref_inside = f - ctx->iso >= 0.0;
-    for (j = 0; j < ctx->niso; j++)
-        if (f - ctx->isos[j] >= 0.0) ray->ref_mask |= 1u << j;
+    for (j = 0; j < ctx->isos.n; j++) {
+        for (i = 0; i < 8; i++) g[i] = c[i] - ctx->isos.v[j];
+        if (isocast__class_at(g, p, &ctx->solver)) ray->ref_mask |= 1u << j;
+    }
+    ray->ref_inside = (int)(ray->ref_mask & 1u);
 }
 
 void isocast__trace_ctx_init(isocast__trace_ctx *ctx, const isocast_index *x, double iso, isocast__counters *count)
 {
     memset(ctx, 0, sizeof *ctx);
     ctx->index = x;
-    isocast__trace_set_isos(ctx, x, &iso, 1);
-    ctx->solver.method = ISOCAST_INTERSECT_MARMITT;
-    ctx->solver.steps = 2;
+    isocast__isoset_init(&ctx->isos, x, &iso, 1);
+    isocast__solver_for_level(&ctx->solver, ISOCAST_ACCURACY_BALANCED);
     ctx->solver.precision = ISOCAST_PRECISION_DOUBLE;
     ctx->count = count;
-}
-
-void isocast__trace_set_isos(isocast__trace_ctx *ctx, const isocast_index *x, const double *isos, int n)
-{
-    int j;
-    ctx->niso = n < 1 ? 1 : (n > ISOCAST__MAX_ISOS ? ISOCAST__MAX_ISOS : n);
-    for (j = 0; j < ctx->niso; j++) {
-        ctx->isos[j] = isos[j];
-        ctx->codes_v[j] = isocast__iso_to_codes(x, isos[j]);
-    }
-    ctx->iso = ctx->isos[0];
-    ctx->codes = ctx->codes_v[0];
 }
 
 int isocast__ray_restart(const isocast__trace_ctx *ctx, isocast__ray *ray, double t)
@@ -271,6 +245,8 @@ int isocast__ray_setup(const isocast__trace_ctx *ctx, const double org[3], const
     const isocast_volume *v = x->volume;
     double t0 = tmin, t1 = tmax;
     int a;
+    for (a = 0; a < 3; a++)
+        if (!isfinite(org[a]) || !isfinite(dir[a])) return 0;    /* no defined path at all */
     for (a = 0; a < 3; a++) {
         double hi = (double)x->cells[a];
         if (x->cells[a] == 0) return 0;          /* no cells along this axis */

@@ -19,11 +19,11 @@ static int FN(trace_cell)(const isocast__trace_ctx *ctx, const isocast__ray *ray
     isocast__load_cell(x->samples, cell[0], cell[1], cell[2], c);
     if (isocast__type_is_float(x->samples->type) && !cell_all_finite(c)) return 0;
 #if ISOCAST__MULTI
-    for (j = 0; j < ctx->niso; j++) {
+    for (j = 0; j < ctx->isos.n; j++) {
         int ref = (int)((ray->ref_mask >> j) & 1u);
-        lo = hi = g[0] = c[0] - ctx->isos[j];
+        lo = hi = g[0] = c[0] - ctx->isos.v[j];
         for (i = 1; i < 8; i++) {
-            g[i] = c[i] - ctx->isos[j];
+            g[i] = c[i] - ctx->isos.v[j];
             if (g[i] < lo) lo = g[i];
             if (g[i] > hi) hi = g[i];
         }
@@ -50,9 +50,9 @@ static int FN(trace_cell)(const isocast__trace_ctx *ctx, const isocast__ray *ray
     hit->surface = best;
     hit->ref = (int)((ray->ref_mask >> best) & 1u);
 #else
-    lo = hi = g[0] = c[0] - ctx->iso;
+    lo = hi = g[0] = c[0] - ctx->isos.v[0];
     for (i = 1; i < 8; i++) {
-        g[i] = c[i] - ctx->iso;
+        g[i] = c[i] - ctx->isos.v[0];
         if (g[i] < lo) lo = g[i];
         if (g[i] > hi) hi = g[i];
     }
@@ -169,34 +169,27 @@ static int FN(trace_node)(const isocast__trace_ctx *ctx, const isocast__ray *ray
 {
     const isocast_index *x = ctx->index;
     const isocast__bono_node *nd = &x->nodes[ni];
-    int has[3], a, n, i;
+    int has[3], n, i;
     double plane[3];
     seg s[4];
     ctx->count->steps++;
-    for (a = 0; a < 3; a++) {
-        has[a] = nd->l2[a] > 0;
-        plane[a] = has[a] ? (double)((nd->org[a] + (1u << (nd->l2[a] - 1))) * x->block) : 0.0;
-    }
+    isocast__bono_split(nd, x->block, has, plane);
     n = split_segments(ray, has, plane, t0, t1, s);
     for (i = 0; i < n; i++) {
+        uint32_t b[3], child;
+        uint64_t id;
         int oct = s[i].oct;
         if (!(nd->mask & (1u << oct))) continue;
-        if (nd->first == ISOCAST__BLOCK_CHILDREN) {
-            uint32_t b[3], c[3];
-            uint64_t id;
-            for (a = 0; a < 3; a++) {
-                b[a] = nd->org[a] + (uint32_t)((oct >> a) & 1);
-                c[a] = b[a] * x->block;
-            }
-            id = isocast__block_id(x, b[0], b[1], b[2]);
+        if (isocast__bono_child(x, nd, oct, b, &id, &child)) {
+            uint32_t c[3];
+            int a;
+            for (a = 0; a < 3; a++) c[a] = b[a] * x->block;
             if (RANGE_HITS(x->block_range[id]) &&
                 FN(isocast__trace_block)(ctx, ray, id, c, s[i].ta, s[i].tb, hit))
                 return 1;
-        } else {
-            uint32_t ci = nd->first + popcount8[nd->mask & ((1u << oct) - 1u)];
-            if (RANGE_HITS(x->nodes[ci].range) &&
-                FN(trace_node)(ctx, ray, ci, s[i].ta, s[i].tb, hit))
-                return 1;
+        } else if (RANGE_HITS(x->nodes[child].range) &&
+                   FN(trace_node)(ctx, ray, child, s[i].ta, s[i].tb, hit)) {
+            return 1;
         }
     }
     return 0;

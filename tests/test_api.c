@@ -1499,6 +1499,126 @@ static void parameters_are_staged(void **state)
     scene_close(&s);
 }
 
+/* A cancel takes effect within one tile per thread, in every mode and
+ * schedule: the frame cancels at its first progress event, and the DONE
+ * event's count of finished tiles may exceed the count at that moment by at
+ * most the tiles the other threads had started (today's groups of the
+ * hybrid schedule are hundreds of tiles). */
+typedef struct latency { uint32_t at_cancel, at_done; int cancelled; } latency;
+
+static int latency_fn(const isocast_frame_info *info, void *user_data)
+{
+    latency *l = (latency *)user_data;
+    if (info->event == ISOCAST_FRAME_DONE) {
+        l->at_done = info->tiles_done;
+        return 0;
+    }
+    if (!l->cancelled) {
+        l->cancelled = 1;
+        l->at_cancel = info->tiles_done;
+    }
+    return 1;
+}
+
+static void cancel_latency(void **state)
+{
+    static const mode_cfg *modes[4] = {&standard_mode, &hybrid_groups, &hybrid_static, &hybrid_dynamic};
+    scene s;
+    int m, threads;
+    (void)state;
+    scene_open(&s, 512, 512);              /* 4096 tiles of 8^2 */
+    for (m = 0; m < 4; m++)
+        for (threads = 1; threads <= 2; threads++) {
+            latency l = {0, 0, 0};
+            uint64_t id = 0;
+            int32_t got;
+            apply_mode(s.r, modes[m]);
+            assert_ok(isocast_renderer_set_int(s.r, ISOCAST_PARAM_NUM_THREADS, threads));
+            assert_ok(isocast_renderer_get_int(s.r, ISOCAST_PARAM_SCHEDULE, &got));
+            assert_int_equal(got, modes[m]->schedule);
+            assert_ok(isocast_renderer_render(s.r, latency_fn, &l, &id));
+            assert_int_equal(isocast_renderer_wait(s.r, id, -1), ISOCAST_ERR_CANCELLED);
+            assert_true(l.cancelled);
+            if (l.at_done - l.at_cancel > (uint32_t)threads)
+                fail_msg("mode %d schedule %d, %d threads: %u tiles finished after the cancel at %u",
+                         modes[m]->mode, modes[m]->schedule, threads, l.at_done - l.at_cancel, l.at_cancel);
+        }
+    scene_close(&s);
+}
+
+/* isocast_param_info agrees with the setters: every known parameter takes
+ * its own type and refuses the others, accepts its bounds where they are
+ * inclusive and refuses the integers just outside them. */
+static void param_info_matches_the_setters(void **state)
+{
+    scene s;
+    int32_t p;
+    int known = 0;
+    (void)state;
+    scene_open(&s, 16, 16);
+    assert_int_equal(isocast_param_info(ISOCAST_PARAM_ISOVALUE, NULL, NULL, NULL), ISOCAST_ERR_INVALID_ARGUMENT);
+    for (p = -2; p < 100; p++) {
+        isocast_param_type type;
+        double lo, hi;
+        isocast_vec3f zero = {0.0f, 0.0f, 0.0f};
+        isocast_status st = isocast_param_info((isocast_param)p, &type, &lo, &hi);
+        int32_t iv;
+        double dv;
+        if (st != ISOCAST_OK) {
+            assert_int_equal(st, ISOCAST_ERR_UNSUPPORTED);
+            assert_int_equal(isocast_renderer_get_int(s.r, (isocast_param)p, &iv), ISOCAST_ERR_UNSUPPORTED);
+            assert_int_equal(isocast_renderer_get_double(s.r, (isocast_param)p, &dv), ISOCAST_ERR_UNSUPPORTED);
+            continue;
+        }
+        known++;
+        assert_true(lo <= hi);
+        if (type == ISOCAST_PARAM_TYPE_INT) {
+            assert_ok(isocast_renderer_get_int(s.r, (isocast_param)p, &iv));
+            assert_ok(isocast_renderer_set_int(s.r, (isocast_param)p, iv));          /* the default is valid */
+            assert_int_equal(isocast_renderer_set_double(s.r, (isocast_param)p, 1.0), ISOCAST_ERR_UNSUPPORTED);
+            if (p != ISOCAST_PARAM_CHANNELS) {
+                if (lo > INT32_MIN)
+                    assert_int_equal(isocast_renderer_set_int(s.r, (isocast_param)p, (int32_t)lo - 1),
+                                     ISOCAST_ERR_INVALID_ARGUMENT);
+                if (hi < INT32_MAX)
+                    assert_int_equal(isocast_renderer_set_int(s.r, (isocast_param)p, (int32_t)hi + 1),
+                                     ISOCAST_ERR_INVALID_ARGUMENT);
+                assert_ok(isocast_renderer_set_int(s.r, (isocast_param)p, (int32_t)lo));
+                assert_ok(isocast_renderer_set_int(s.r, (isocast_param)p, (int32_t)hi));
+            } else {
+                assert_ok(isocast_renderer_set_int(s.r, (isocast_param)p, (int32_t)hi));
+                assert_int_equal(isocast_renderer_set_int(s.r, (isocast_param)p, (int32_t)hi + 1),
+                                 ISOCAST_ERR_INVALID_ARGUMENT);
+            }
+            assert_ok(isocast_renderer_set_int(s.r, (isocast_param)p, iv));
+        } else if (type == ISOCAST_PARAM_TYPE_FLOAT) {
+            assert_ok(isocast_renderer_get_double(s.r, (isocast_param)p, &dv));
+            assert_ok(isocast_renderer_set_double(s.r, (isocast_param)p, dv));
+            assert_int_equal(isocast_renderer_set_int(s.r, (isocast_param)p, 1), ISOCAST_ERR_UNSUPPORTED);
+            assert_int_equal(isocast_renderer_set_double(s.r, (isocast_param)p, NAN), ISOCAST_ERR_INVALID_ARGUMENT);
+            if (isfinite(hi))
+                assert_int_equal(isocast_renderer_set_double(s.r, (isocast_param)p, hi + 1.0),
+                                 ISOCAST_ERR_INVALID_ARGUMENT);
+            if (isfinite(lo))
+                assert_int_equal(isocast_renderer_set_double(s.r, (isocast_param)p, lo - 1.0),
+                                 ISOCAST_ERR_INVALID_ARGUMENT);
+        } else {
+            isocast_vec3f v3;
+            assert_int_equal(type, ISOCAST_PARAM_TYPE_VEC3);
+            assert_ok(isocast_renderer_get_vec3(s.r, (isocast_param)p, &v3));
+            assert_ok(isocast_renderer_set_vec3(s.r, (isocast_param)p, v3));
+            assert_int_equal(isocast_renderer_set_int(s.r, (isocast_param)p, 1), ISOCAST_ERR_UNSUPPORTED);
+            (void)zero;
+            if (isfinite(hi)) {          /* a colour */
+                isocast_vec3f big = {(float)hi + 1.0f, 0.0f, 0.0f};
+                assert_int_equal(isocast_renderer_set_vec3(s.r, (isocast_param)p, big), ISOCAST_ERR_INVALID_ARGUMENT);
+            }
+        }
+    }
+    assert_int_equal(known, 41);           /* every ISOCAST_PARAM_* of the header */
+    scene_close(&s);
+}
+
 /* A test run with a mode_cfg as its initial state, under its own name. */
 #define MODE_TEST(f, cfg) { #f "_" #cfg, f, NULL, NULL, &cfg }
 
@@ -1521,6 +1641,8 @@ int main(void)
         cmocka_unit_test(cancel_from_callback),
         MODE_TEST(cancel_from_callback, hybrid_dynamic),
         cmocka_unit_test(cancel_from_another_thread),
+        cmocka_unit_test(cancel_latency),
+        cmocka_unit_test(param_info_matches_the_setters),
         cmocka_unit_test(wait_timeouts),
         cmocka_unit_test(wait_ids),
         cmocka_unit_test(wait_old_cancelled_frame),

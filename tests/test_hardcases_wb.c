@@ -26,7 +26,7 @@
  * Every hit's t and normal (all four normal methods) must be finite.
  */
 #include "testutil.h"
-#include "isocast_internal.h"
+#include "render_internal.h"
 
 #include <float.h>
 #include <stdio.h>
@@ -126,7 +126,7 @@ static void check_hit_finite(const tracer *t, const isocast__hit *hit, const dou
         float n[3];
         double len;
         uint8_t rgba[4];
-        isocast__shade_params sp;
+        isocast__shading sp;
         isocast__hit_normal(t->x, m, hit, dir, n);
         len = sqrt((double)n[0] * n[0] + (double)n[1] * n[1] + (double)n[2] * n[2]);
         if (!isfinite(n[0]) || !isfinite(n[1]) || !isfinite(n[2]) || fabs(len - 1.0) > 1e-5)

@@ -170,11 +170,66 @@ static void plane_and_start_class(void **state)
     assert_true(trace(&t, o3, d3, &got));
     assert_true(got == 5.0);                     /* -0.0 direction component */
     isocast_index_release(t.x);
-    t.ctx.iso = 100.0;                           /* outside the data range: nothing */
     tracer_init(&t, v, 4, 100.0, 0);
     assert_false(trace(&t, o1, d1, &got));
     isocast_index_release(t.x);
     isocast_volume_release(v);
+}
+
+/* A ray that starts exactly on the surface, in a cell with non-dyadic corners:
+ * iso is the interpolant at the start point, so f - iso is 0 there while the
+ * solver's (c - iso) interpolant rounds to either side.  Heading up the
+ * gradient for a hundredth of a voxel, the field only rises: the start class
+ * and the solver must agree, so no crossing out of the solid (ref inside)
+ * may be reported, at every level and precision. */
+static double corner_field(double x, double y, double z, void *ud)
+{
+    const double *c = (const double *)ud;
+    return c[(int)x + 2 * (int)y + 4 * (int)z];
+}
+
+static void start_on_the_surface(void **state)
+{
+    static const int levels[3] = {ISOCAST_ACCURACY_FAST, ISOCAST_ACCURACY_BALANCED, ISOCAST_ACCURACY_EXACT};
+    uint64_t seed = 20261217;
+    int tried = 0, k, i;
+    (void)state;
+    for (k = 0; k < 400; k++) {
+        double c[8], p[3], g[3], len = 0.0, iso;
+        isocast_volume *v;
+        isocast_index *x;
+        int a, lv, prec;
+        for (i = 0; i < 8; i++) c[i] = tu_uniform(&seed);
+        for (a = 0; a < 3; a++) p[a] = 0.1 + 0.8 * tu_uniform(&seed);
+        isocast__trilinear_gradient(c, p[0], p[1], p[2], g);
+        for (a = 0; a < 3; a++) len += g[a] * g[a];
+        len = sqrt(len);
+        if (len < 0.2) continue;                      /* a flat cell: curvature could win */
+        for (a = 0; a < 3; a++) g[a] /= len;
+        iso = isocast__trilerp(c, p[0], p[1], p[2]);
+        v = tu_volume_f64(2, 2, 2, corner_field, c);
+        assert_ok(isocast_index_build(&x, v, NULL));
+        for (lv = 0; lv < 3; lv++)
+            for (prec = ISOCAST_PRECISION_FLOAT; prec <= ISOCAST_PRECISION_DOUBLE; prec++) {
+                isocast__counters count;
+                isocast__trace_ctx ctx;
+                isocast__ray ray;
+                isocast__hit hit;
+                memset(&count, 0, sizeof count);
+                isocast__trace_ctx_init(&ctx, x, iso, &count);
+                isocast__solver_for_level(&ctx.solver, levels[lv]);
+                ctx.solver.precision = prec;
+                assert_true(isocast__ray_setup(&ctx, p, g, 0.0, 0.01, &ray));
+                assert_true(ray.t0 == 0.0);
+                if (isocast__trace_standard(&ctx, &ray, &hit) && hit.ref)
+                    fail_msg("case %d, level %d, precision %d: a crossing out of the solid at t = %g on a rising field",
+                             k, levels[lv], prec, hit.t);
+                tried++;
+            }
+        isocast_index_release(x);
+        isocast_volume_release(v);
+    }
+    assert_true(tried > 1000);
 }
 
 int main(void)
@@ -182,6 +237,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(trilinear_field_matches_closed_form),
         cmocka_unit_test(plane_and_start_class),
+        cmocka_unit_test(start_on_the_surface),
     };
     return cmocka_run_group_tests_name("intersect", tests, NULL, NULL);
 }

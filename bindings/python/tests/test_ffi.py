@@ -64,6 +64,7 @@ ENUMS = {
     "isocast_endian": (isocast.Endian, ("ISOCAST_ENDIAN_",)),
     "isocast_generator": (isocast.Generator, ("ISOCAST_GEN_",)),
     "isocast_param": (isocast.Param, ("ISOCAST_PARAM_",)),
+    "isocast_param_type": (isocast.ParamType, ("ISOCAST_PARAM_TYPE_",)),
     "isocast_render_mode": (isocast.RenderMode, ("ISOCAST_MODE_",)),
     "isocast_schedule": (isocast.Schedule, ("ISOCAST_SCHEDULE_",)),
     "isocast_curve": (isocast.Curve, ("ISOCAST_CURVE_",)),

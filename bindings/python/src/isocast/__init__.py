@@ -152,6 +152,12 @@ class Curve(IntEnum):
     HILBERT = 1
 
 
+class ParamType(IntEnum):
+    INT = 1
+    FLOAT = 2
+    VEC3 = 3
+
+
 class Projection(IntEnum):
     PERSPECTIVE = 1
     ORTHOGRAPHIC = 2

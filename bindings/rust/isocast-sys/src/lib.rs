@@ -231,6 +231,11 @@ pub type isocast_curve = c_int;
 pub const ISOCAST_CURVE_MORTON: isocast_curve = 0;
 pub const ISOCAST_CURVE_HILBERT: isocast_curve = 1;
 
+pub type isocast_param_type = c_int;
+pub const ISOCAST_PARAM_TYPE_INT: isocast_param_type = 1;
+pub const ISOCAST_PARAM_TYPE_FLOAT: isocast_param_type = 2;
+pub const ISOCAST_PARAM_TYPE_VEC3: isocast_param_type = 3;
+
 pub type isocast_projection = c_int;
 pub const ISOCAST_PROJECTION_PERSPECTIVE: isocast_projection = 1;
 pub const ISOCAST_PROJECTION_ORTHOGRAPHIC: isocast_projection = 2;
@@ -478,6 +483,12 @@ extern "C" {
     pub fn isocast_renderer_set_clip_planes(r: *mut isocast_renderer, planes: *const f32, count: u32)
         -> isocast_status;
     pub fn isocast_renderer_get_plan(r: *mut isocast_renderer, out: *mut isocast_frame_plan) -> isocast_status;
+    pub fn isocast_param_info(
+        param: isocast_param,
+        type_: *mut isocast_param_type,
+        min: *mut f64,
+        max: *mut f64,
+    ) -> isocast_status;
 
     pub fn isocast_renderer_render(
         r: *mut isocast_renderer,

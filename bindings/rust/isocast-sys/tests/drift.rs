@@ -735,6 +735,7 @@ fn all_symbols_link() {
         isocast_renderer_set_isosurfaces,
         isocast_renderer_set_clip_planes,
         isocast_renderer_get_plan,
+        isocast_param_info,
         isocast_renderer_render,
         isocast_renderer_wait,
         isocast_renderer_cancel,

@@ -372,6 +372,25 @@ c_enum! {
 }
 
 c_enum! {
+    /// `isocast_param_type`: which setter a parameter takes ([`Param::info`]).
+    pub enum ParamType {
+        Int = sys::ISOCAST_PARAM_TYPE_INT, Float = sys::ISOCAST_PARAM_TYPE_FLOAT, Vec3 = sys::ISOCAST_PARAM_TYPE_VEC3,
+    }
+}
+
+impl Param {
+    /// The parameter's type and documented range, from the library
+    /// (`isocast_param_info`): bounds may be exclusive or infinite.
+    pub fn info(self) -> Result<(ParamType, f64, f64)> {
+        let (mut ty, mut lo, mut hi) = (0, 0.0, 0.0);
+        check(unsafe { sys::isocast_param_info(self.raw(), &mut ty, &mut lo, &mut hi) })?;
+        let ty = ParamType::from_raw(ty)
+            .ok_or_else(|| Error::local(sys::ISOCAST_ERR_UNSUPPORTED, format!("parameter type {ty} is unknown")))?;
+        Ok((ty, lo, hi))
+    }
+}
+
+c_enum! {
     /// `isocast_projection`.
     pub enum Projection {
         Perspective = sys::ISOCAST_PROJECTION_PERSPECTIVE, Orthographic = sys::ISOCAST_PROJECTION_ORTHOGRAPHIC,

@@ -364,6 +364,7 @@ fn safe_enums_cover_the_raw_constants() {
             "isocast_endian" => Endian::from_raw(v).is_some(),
             "isocast_generator" => Generator::from_raw(v).is_some(),
             "isocast_param" => Param::from_raw(v).is_some(),
+            "isocast_param_type" => ParamType::from_raw(v).is_some(),
             "isocast_render_mode" => RenderMode::from_raw(v).is_some(),
             "isocast_schedule" => Schedule::from_raw(v).is_some(),
             "isocast_curve" => Curve::from_raw(v).is_some(),
