@@ -24,6 +24,19 @@
  * Coordinates: sample (i,j,k) of a volume sits at world point
  * origin + (i,j,k) * spacing.  The isosurface is the boundary of the closed
  * solid f >= isovalue of the trilinear interpolant of the samples.
+ *
+ * Names: functions isocast_<object>_<verb>, types isocast_<noun>, macros and
+ * enumerators ISOCAST_<TYPE>_<NAME>.  Enumerators whose prefix is not their
+ * type's name, kept as released: ISOCAST_OK and ISOCAST_ERR_* (isocast_status),
+ * ISOCAST_SCALAR_* (isocast_scalar_type), ISOCAST_GEN_* (isocast_generator),
+ * ISOCAST_MODE_* (isocast_render_mode), ISOCAST_NORMAL_* (isocast_normal_method),
+ * ISOCAST_INTERSECT_* (isocast_intersect_method), ISOCAST_FRAME_*
+ * (isocast_frame_event).
+ *
+ * Tiers: everything here is stable ABI.  The parameters' "tuning tier" (the
+ * hybrid method's knobs, the intersection method and steps) is stable too,
+ * but most applications never set it, and its defaults follow measurements.
+ * Each function says the release that added it ("Since 0.1").
  */
 #ifndef ISOCAST_H
 #define ISOCAST_H
@@ -36,7 +49,7 @@
 extern "C" {
 #endif
 
-/* ---- Export macro: hidden by default, exported only through ISOCAST_API ---- */
+/* ==== Export macro: hidden by default, exported only through ISOCAST_API ==== */
 #if defined(ISOCAST_STATIC)
 #  define ISOCAST_API
 #elif defined(_WIN32) || defined(__CYGWIN__)
@@ -51,7 +64,7 @@ extern "C" {
 #  define ISOCAST_API
 #endif
 
-/* ---- Status codes: the numbers are ABI and are never reused -------------- */
+/* ==== Status codes: the numbers are ABI and are never reused ============== */
 typedef enum isocast_status {
     ISOCAST_OK                    =  0,
     ISOCAST_ERR_INVALID_ARGUMENT  = -1,  /* NULL pointer, out-of-range value    */
@@ -66,17 +79,18 @@ typedef enum isocast_status {
     ISOCAST_ERR_INTERNAL          = -99
 } isocast_status;
 
-/* Static string such as "ISOCAST_ERR_IO"; never NULL, never freed. */
+/* Static string such as "ISOCAST_ERR_IO"; never NULL, never freed.  Since 0.1. */
 ISOCAST_API const char *isocast_status_name(isocast_status status);
 /* Detail of the last failure on the calling thread, "" if none.  Valid until
- * the next failing isocast_* call on the same thread.  Never freed by the caller. */
+ * the next failing isocast_* call on the same thread.  Never freed by the
+ * caller.  Since 0.1.                                                       */
 ISOCAST_API const char *isocast_last_error_message(void);
 
-/* Runtime version; compare with ISOCAST_VERSION_NUMBER from the header. */
+/* Runtime version; compare with ISOCAST_VERSION_NUMBER from the header.  Since 0.1. */
 ISOCAST_API uint32_t    isocast_version_number(void);
 ISOCAST_API const char *isocast_version_string(void);
 
-/* ---- Handles: opaque and reference counted --------------------------------
+/* ==== Handles: opaque and reference counted ================================
  * create/build return a handle with one reference owned by the caller.
  * retain adds one and returns its argument; release drops one (NULL: no-op).
  * A child keeps its parent alive: index -> volume, renderer -> index, and a
@@ -85,7 +99,7 @@ typedef struct isocast_volume   isocast_volume;
 typedef struct isocast_index    isocast_index;
 typedef struct isocast_renderer isocast_renderer;
 
-/* ---- Plain value types: frozen forever ----------------------------------- */
+/* ==== Plain value types: frozen forever =================================== */
 typedef struct isocast_vec3f { float x, y, z; } isocast_vec3f;
 
 typedef enum isocast_scalar_type {
@@ -96,7 +110,7 @@ typedef enum isocast_scalar_type {
     ISOCAST_SCALAR_F64 = 5
 } isocast_scalar_type;
 
-/* Bytes per sample of a scalar type; 0 for an unknown type. */
+/* Bytes per sample of a scalar type; 0 for an unknown type.  Since 0.1. */
 ISOCAST_API size_t isocast_scalar_size(isocast_scalar_type type);
 
 /* Versioned structs: initialise with their _INIT macro, which sets .size (in
@@ -145,6 +159,7 @@ typedef struct isocast_volume_desc {
  * ABI_MISMATCH (size field), OUT_OF_MEMORY.  On failure release_fn is not
  * called: the caller still owns data.  Since 0.1.                          */
 ISOCAST_API isocast_status  isocast_volume_create(isocast_volume **out, const isocast_volume_desc *desc);
+/* Since 0.1. */
 ISOCAST_API isocast_volume *isocast_volume_retain(isocast_volume *volume);
 ISOCAST_API void            isocast_volume_release(isocast_volume *volume);
 
@@ -241,9 +256,10 @@ typedef struct isocast_volume_info {
 #  define ISOCAST_VOLUME_INFO_INIT { .size = sizeof(isocast_volume_info) }
 #endif
 
-/* Fills the first out->size bytes of *out.  Errors: INVALID_ARGUMENT, ABI_MISMATCH. */
+/* Fills the first out->size bytes of *out.  Errors: INVALID_ARGUMENT,
+ * ABI_MISMATCH.  Since 0.1.                                                 */
 ISOCAST_API isocast_status isocast_volume_get_info(const isocast_volume *volume, isocast_volume_info *out);
-/* One sample as a double.  Errors: INVALID_ARGUMENT (NULL, out of range). */
+/* One sample as a double.  Errors: INVALID_ARGUMENT (NULL, out of range).  Since 0.1. */
 ISOCAST_API isocast_status isocast_volume_get_value(const isocast_volume *volume, uint32_t x,
                                                     uint32_t y, uint32_t z, double *out);
 
@@ -268,6 +284,7 @@ typedef struct isocast_index_desc {
  * OUT_OF_MEMORY.  The index retains the volume.  Since 0.1.                 */
 ISOCAST_API isocast_status isocast_index_build(isocast_index **out, isocast_volume *volume,
                                                const isocast_index_desc *desc);
+/* Since 0.1. */
 ISOCAST_API isocast_index *isocast_index_retain(isocast_index *index);
 ISOCAST_API void           isocast_index_release(isocast_index *index);
 
@@ -290,16 +307,34 @@ typedef struct isocast_index_info {
 #  define ISOCAST_INDEX_INFO_INIT { .size = sizeof(isocast_index_info) }
 #endif
 
+/* Fills the first out->size bytes of *out.  Errors: INVALID_ARGUMENT,
+ * ABI_MISMATCH.  Since 0.1.                                                 */
 ISOCAST_API isocast_status isocast_index_get_info(const isocast_index *index, isocast_index_info *out);
 
 /* ==== Renderer ==============================================================
  * Thread safety: all renderer functions may be called from any thread; they
- * are serialised internally.  At most one frame per renderer is in flight.  */
+ * are serialised internally.  At most one frame per renderer is in flight.
+ * The getters take non-const handles: they lock the renderer, and a const
+ * added to a released function's parameter is a change abidiff reports.    */
+
+/* Errors: INVALID_ARGUMENT, OUT_OF_MEMORY.  The renderer retains the index.
+ * Since 0.1.                                                                */
 ISOCAST_API isocast_status    isocast_renderer_create(isocast_renderer **out, isocast_index *index);
+/* Since 0.1. */
 ISOCAST_API isocast_renderer *isocast_renderer_retain(isocast_renderer *r);
+/* Drops one reference.  A frame in flight holds a reference of its own, so
+ * the last caller reference may go at any time, even from the frame
+ * callback: the frame then runs to its end (or is cancelled), its DONE
+ * event is delivered, and the renderer is freed after it.  A caller that
+ * still wants to wait() for the frame must hold a reference until wait()
+ * returns.  Since 0.1.                                                      */
 ISOCAST_API void              isocast_renderer_release(isocast_renderer *r);
 
-/* Parameters: enum-keyed and typed; new ones are only ever appended.        */
+/* ==== Parameters ============================================================
+ * Enum-keyed and typed; new ones are only ever appended.  The first group is
+ * what applications set; the tuning tier below it holds the research knobs
+ * of the paper's method (safe to leave at their defaults, which may change
+ * between releases as measurements do; their ids and ranges stay).        */
 typedef enum isocast_param {
     ISOCAST_PARAM_ISOVALUE          = 1,  /* float or double; default: the volume's
                                              suggested isovalue, else the middle of
@@ -312,18 +347,6 @@ typedef enum isocast_param {
                                              same hits as STANDARD)                */
     ISOCAST_PARAM_CHANNELS          = 6,  /* int, bitmask of isocast_channel_bit;
                                              default COLOR | DEPTH                 */
-    ISOCAST_PARAM_TILE_SIZE         = 7,  /* int, 8 or 16; 0 = the mode's default
-                                             (16 standard, 8 hybrid)               */
-    ISOCAST_PARAM_HYBRID_K          = 8,  /* int, 1..1024: blocks per packet list,
-                                             default 16                            */
-    ISOCAST_PARAM_HYBRID_PACKET     = 9,  /* int, 1, 2 or 4: packet edge in pixels,
-                                             default 2                             */
-    ISOCAST_PARAM_HYBRID_ADAPTIVE   = 10, /* int, 0 off, 1 auto (default): list
-                                             half-size blocks in close views       */
-    ISOCAST_PARAM_TILE_CURVE        = 11, /* int, isocast_curve: order of the hybrid
-                                             Phase II tiles, default Z-order        */
-    ISOCAST_PARAM_SCHEDULE          = 12, /* int, isocast_schedule: how the hybrid
-                                             Phase II work is shared by threads     */
 
     ISOCAST_PARAM_CAMERA_EYE        = 16, /* vec3, world                           */
     ISOCAST_PARAM_CAMERA_TARGET     = 17, /* vec3, world                           */
@@ -339,9 +362,6 @@ typedef enum isocast_param {
     ISOCAST_PARAM_AMBIENT           = 43, /* float, 0..1, default 0.1              */
     ISOCAST_PARAM_ACCURACY          = 44, /* int, isocast_accuracy: sets METHOD and
                                              STEPS; default BALANCED               */
-    ISOCAST_PARAM_INTERSECT_METHOD  = 45, /* int, isocast_intersect_method          */
-    ISOCAST_PARAM_INTERSECT_STEPS   = 46, /* int, 0..64: refinement steps; 0 = until
-                                             the bracket is a few ulps wide        */
     ISOCAST_PARAM_PRECISION         = 47, /* int, isocast_precision, default FLOAT  */
 
     /* Effects: each is off unless set (see isocast_renderer_get_plan).       */
@@ -364,25 +384,32 @@ typedef enum isocast_param {
     ISOCAST_PARAM_BACKGROUND_BOTTOM = 61, /* vec3: with BACKGROUND_GRADIENT 1 the
                                              background runs from BACKGROUND_COLOR at
                                              the top to this at the bottom         */
-    ISOCAST_PARAM_BACKGROUND_GRADIENT = 62 /* int, 0 (default) or 1: an opaque
+    ISOCAST_PARAM_BACKGROUND_GRADIENT = 62, /* int, 0 (default) or 1: an opaque
                                               gradient (alpha 255) behind the surfaces */
+
+    /* ---- tuning tier: the method's knobs (docs/performance.md) ---------- */
+    ISOCAST_PARAM_TILE_SIZE         = 7,  /* int, 8 or 16; 0 = the mode's default
+                                             (16 standard, 8 hybrid)               */
+    ISOCAST_PARAM_HYBRID_K          = 8,  /* int, 1..1024: blocks per packet list,
+                                             default 16                            */
+    ISOCAST_PARAM_HYBRID_PACKET     = 9,  /* int, 1, 2 or 4: packet edge in pixels,
+                                             default 2                             */
+    ISOCAST_PARAM_HYBRID_ADAPTIVE   = 10, /* int, 0 off, 1 auto (default): list
+                                             half-size blocks in close views       */
+    ISOCAST_PARAM_TILE_CURVE        = 11, /* int, isocast_curve: order of the hybrid
+                                             Phase II tiles, default Z-order        */
+    ISOCAST_PARAM_SCHEDULE          = 12, /* int, isocast_schedule: how the hybrid
+                                             Phase II work is shared by threads     */
+    ISOCAST_PARAM_INTERSECT_METHOD  = 45, /* int, isocast_intersect_method (ACCURACY
+                                             names the useful pairs)              */
+    ISOCAST_PARAM_INTERSECT_STEPS   = 46  /* int, 0..64: refinement steps; 0 = until
+                                             the bracket is a few ulps wide        */
 } isocast_param;
 
 typedef enum isocast_render_mode {
     ISOCAST_MODE_STANDARD = 1,  /* one ray per pixel through the BONO and block octrees */
     ISOCAST_MODE_HYBRID   = 2   /* Wang & JaJa: Phase I packet lists, Phase II casting */
 } isocast_render_mode;
-
-typedef enum isocast_schedule {
-    ISOCAST_SCHEDULE_GROUPS  = 0, /* the paper: weighted W/2, W/4, ... groups (default) */
-    ISOCAST_SCHEDULE_STATIC  = 1, /* baseline: p equal contiguous bands of rows        */
-    ISOCAST_SCHEDULE_DYNAMIC = 2  /* baseline: one tile at a time, dynamically         */
-} isocast_schedule;
-
-typedef enum isocast_curve {
-    ISOCAST_CURVE_MORTON  = 0,
-    ISOCAST_CURVE_HILBERT = 1
-} isocast_curve;
 
 typedef enum isocast_projection {
     ISOCAST_PROJECTION_PERSPECTIVE  = 1,
@@ -406,12 +433,6 @@ typedef enum isocast_accuracy {
     ISOCAST_ACCURACY_EXACT    = 3
 } isocast_accuracy;
 
-typedef enum isocast_intersect_method {
-    ISOCAST_INTERSECT_LINEAR   = 1, /* secant between the cell's entry and exit values */
-    ISOCAST_INTERSECT_NEUBAUER = 2, /* repeated linear interpolation, STEPS times        */
-    ISOCAST_INTERSECT_MARMITT  = 3  /* extrema isolation, then STEPS regula falsi steps  */
-} isocast_intersect_method;
-
 /* The solve runs in float after the isovalue is subtracted from the corners
  * in double (FLOAT, the default), or entirely in double (DOUBLE).            */
 typedef enum isocast_precision {
@@ -419,10 +440,28 @@ typedef enum isocast_precision {
     ISOCAST_PRECISION_DOUBLE = 2
 } isocast_precision;
 
+/* Values of the tuning tier's parameters. */
+typedef enum isocast_schedule {
+    ISOCAST_SCHEDULE_GROUPS  = 0, /* the paper: weighted W/2, W/4, ... groups (default) */
+    ISOCAST_SCHEDULE_STATIC  = 1, /* baseline: p equal contiguous bands of rows        */
+    ISOCAST_SCHEDULE_DYNAMIC = 2  /* baseline: one tile at a time, dynamically         */
+} isocast_schedule;
+
+typedef enum isocast_curve {
+    ISOCAST_CURVE_MORTON  = 0,
+    ISOCAST_CURVE_HILBERT = 1
+} isocast_curve;
+
+typedef enum isocast_intersect_method {
+    ISOCAST_INTERSECT_LINEAR   = 1, /* secant between the cell's entry and exit values */
+    ISOCAST_INTERSECT_NEUBAUER = 2, /* repeated linear interpolation, STEPS times        */
+    ISOCAST_INTERSECT_MARMITT  = 3  /* extrema isolation, then STEPS regula falsi steps  */
+} isocast_intersect_method;
+
 /* Unknown parameter or wrong type: ISOCAST_ERR_UNSUPPORTED.  Out of range:
  * ISOCAST_ERR_INVALID_ARGUMENT.  Values are staged; isocast_renderer_render()
  * takes a snapshot, so changing them during a frame affects only the next.
- * Changing any parameter never rebuilds the index.                          */
+ * Changing any parameter never rebuilds the index.  Since 0.1.             */
 ISOCAST_API isocast_status isocast_renderer_set_int(isocast_renderer *r, isocast_param p, int32_t value);
 ISOCAST_API isocast_status isocast_renderer_set_float(isocast_renderer *r, isocast_param p, float value);
 ISOCAST_API isocast_status isocast_renderer_set_double(isocast_renderer *r, isocast_param p, double value);
@@ -432,15 +471,32 @@ ISOCAST_API isocast_status isocast_renderer_get_float(isocast_renderer *r, isoca
 ISOCAST_API isocast_status isocast_renderer_get_double(isocast_renderer *r, isocast_param p, double *out);
 ISOCAST_API isocast_status isocast_renderer_get_vec3(isocast_renderer *r, isocast_param p, isocast_vec3f *out);
 
+/* The type of a parameter's value and its documented range, for bindings and
+ * user interfaces.  type is the setter to call (FLOAT: set_float or
+ * set_double).  For an int enumeration min and max are its first and last
+ * value; for a bitmask (CHANNELS) max is the mask of every known bit; a
+ * bound may be exclusive (FOVY is in (0, 180)) or infinite.  min and max
+ * may be NULL.  Errors: INVALID_ARGUMENT (type is NULL), UNSUPPORTED
+ * (unknown parameter).  Since 0.2.                                          */
+typedef enum isocast_param_type {
+    ISOCAST_PARAM_TYPE_INT   = 1,
+    ISOCAST_PARAM_TYPE_FLOAT = 2,
+    ISOCAST_PARAM_TYPE_VEC3  = 3
+} isocast_param_type;
+
+ISOCAST_API isocast_status isocast_param_info(isocast_param param, isocast_param_type *type, double *min,
+                                              double *max);
+
 /* The paper's test views: the eye on a sphere around the volume centre at
  * zenith phi and azimuth theta (degrees; z is the zenith axis), looking at the
  * centre, perspective with a 30 degree field of view.  zoom 1 frames the whole
  * volume (Far); zoom 4 is the paper's Close view (16:1 in area).  Sets
- * CAMERA_EYE, TARGET, UP, FOVY and PROJECTION.  Errors: INVALID_ARGUMENT.   */
+ * CAMERA_EYE, TARGET, UP, FOVY and PROJECTION.  Errors: INVALID_ARGUMENT.
+ * Since 0.1.                                                                */
 ISOCAST_API isocast_status isocast_renderer_set_orbit(isocast_renderer *r, float phi_deg,
                                                       float theta_deg, float zoom);
 
-/* ---- Scene: lights, isosurfaces, clip planes --------------------------------
+/* ==== Scene: lights, isosurfaces, clip planes ================================
  * Arrays are passed with their element size (sizeof as the caller knows it),
  * so their structs can grow like the descriptors.  Values are staged like
  * parameters.  The default scene is one isosurface (ISOVALUE, SURFACE_COLOR)
@@ -464,16 +520,18 @@ typedef struct isocast_isosurface {
     float              opacity;      /* (0, 1]: below 1 the surfaces behind show through */
 } isocast_isosurface;
 
-/* 1..8 lights (count 0 restores the headlight).  Errors: INVALID_ARGUMENT. */
+/* 1..8 lights (count 0 restores the headlight).  Errors: INVALID_ARGUMENT.
+ * Since 0.1.                                                                */
 ISOCAST_API isocast_status isocast_renderer_set_lights(isocast_renderer *r, const isocast_light *lights,
                                                        uint32_t count, size_t element_size);
 /* 1..8 isosurfaces drawn together (count 0: back to ISOVALUE alone).  The
- * first hit along a ray is the first crossing of any of them.               */
+ * first hit along a ray is the first crossing of any of them.  Errors:
+ * INVALID_ARGUMENT.  Since 0.1.                                             */
 ISOCAST_API isocast_status isocast_renderer_set_isosurfaces(isocast_renderer *r,
                                                             const isocast_isosurface *surfaces,
                                                             uint32_t count, size_t element_size);
 /* 0..6 world planes, 4 floats each (nx, ny, nz, d): points with
- * n.p + d >= 0 are kept.                                                       */
+ * n.p + d >= 0 are kept.  Errors: INVALID_ARGUMENT.  Since 0.1.               */
 ISOCAST_API isocast_status isocast_renderer_set_clip_planes(isocast_renderer *r, const float *planes,
                                                             uint32_t count);
 
@@ -513,14 +571,11 @@ typedef struct isocast_frame_plan {
 #  define ISOCAST_FRAME_PLAN_INIT { .size = sizeof(isocast_frame_plan) }
 #endif
 
+/* The plan of a frame rendered with the staged settings now; out->size set
+ * by the caller.  Errors: INVALID_ARGUMENT, ABI_MISMATCH.  Since 0.1.       */
 ISOCAST_API isocast_status isocast_renderer_get_plan(isocast_renderer *r, isocast_frame_plan *out);
 
-/* ---- Frames ----------------------------------------------------------------- */
-typedef enum isocast_frame_event {
-    ISOCAST_FRAME_PROGRESS = 1,        /* more tiles finished                   */
-    ISOCAST_FRAME_DONE     = 2         /* last call for this frame; see .status */
-} isocast_frame_event;
-
+/* ==== Statistics ============================================================ */
 /* Per-frame statistics (the paper's tables).  Times in milliseconds.        */
 typedef struct isocast_frame_stats {
     size_t   size;               /* set by the caller of get_stats            */
@@ -566,6 +621,20 @@ typedef struct isocast_thread_stats {
 #  define ISOCAST_THREAD_STATS_INIT { .size = sizeof(isocast_thread_stats) }
 #endif
 
+/* The statistics of the last finished frame, and of one of its threads
+ * (thread < num_threads); out->size set by the caller.  Errors:
+ * INVALID_ARGUMENT, INVALID_OPERATION (no finished frame, or one in
+ * flight), ABI_MISMATCH.  Since 0.1.                                        */
+ISOCAST_API isocast_status isocast_renderer_get_stats(isocast_renderer *r, isocast_frame_stats *out);
+ISOCAST_API isocast_status isocast_renderer_get_thread_stats(isocast_renderer *r, uint32_t thread,
+                                                             isocast_thread_stats *out);
+
+/* ==== Frames ================================================================ */
+typedef enum isocast_frame_event {
+    ISOCAST_FRAME_PROGRESS = 1,        /* more tiles finished                   */
+    ISOCAST_FRAME_DONE     = 2         /* last call for this frame; see .status */
+} isocast_frame_event;
+
 typedef struct isocast_frame_info {
     size_t              size;       /* sizeof as known by the library; grows     */
     uint64_t            frame_id;
@@ -592,21 +661,26 @@ typedef int (*isocast_frame_fn)(const isocast_frame_info *info, void *user_data)
  * has returned and the frame has dropped its own reference to the renderer.
  * Inside fn you may call isocast_renderer_cancel, the getters and the read
  * functions; isocast_renderer_wait from fn fails with INVALID_OPERATION.
- * Errors: INVALID_ARGUMENT, INVALID_OPERATION (a frame is in flight),
- * OUT_OF_MEMORY.                                                             */
+ * Errors: INVALID_ARGUMENT (also a degenerate camera), INVALID_OPERATION
+ * (a frame is in flight), OUT_OF_MEMORY.  Since 0.1.                         */
 ISOCAST_API isocast_status isocast_renderer_render(isocast_renderer *r, isocast_frame_fn fn,
                                                    void *user_data, uint64_t *frame_id_out);
 /* Blocks until frame_id is done (timeout_ms < 0: forever) and returns its
- * status: OK, CANCELLED, or the failure; TIMEOUT if it is still running.    */
+ * status: OK, CANCELLED, or the failure (with its detail in the message);
+ * TIMEOUT if it is still running.  The statuses of the last 64 frames are
+ * kept.  The caller must hold a reference to r until wait returns (see
+ * isocast_renderer_release).  Since 0.1.                                     */
 ISOCAST_API isocast_status isocast_renderer_wait(isocast_renderer *r, uint64_t frame_id,
                                                  int32_t timeout_ms);
-/* Requests cancellation of frame_id if it is in flight; OK otherwise too.   */
+/* Requests cancellation of frame_id if it is in flight; OK otherwise too.
+ * It takes effect within one tile per thread (Phase I: within 1024 BONO
+ * nodes per thread).  Since 0.1.                                            */
 ISOCAST_API isocast_status isocast_renderer_cancel(isocast_renderer *r, uint64_t frame_id);
-/* render + wait: the blocking helper. */
+/* render + wait: the blocking helper.  Since 0.1. */
 ISOCAST_API isocast_status isocast_renderer_render_sync(isocast_renderer *r, isocast_frame_fn fn,
                                                         void *user_data);
 
-/* ---- Output: copied into caller memory with an explicit size ---------------- */
+/* ==== Output: copied into caller memory with an explicit size ================ */
 typedef enum isocast_channel {
     ISOCAST_CHANNEL_COLOR  = 1,  /* RGBA8, 4 bytes per pixel                    */
     ISOCAST_CHANNEL_DEPTH  = 2,  /* float: ray distance in world units, +inf: none */
@@ -620,22 +694,20 @@ typedef enum isocast_channel {
 
 #define ISOCAST_CHANNEL_BIT(c) (1 << (c))
 
-/* Bytes per pixel of a channel; 0 for an unknown channel. */
+/* Bytes per pixel of a channel; 0 for an unknown channel.  Since 0.1. */
 ISOCAST_API size_t isocast_channel_pixel_size(isocast_channel channel);
 /* Copies the last finished frame's channel, row 0 at the top, tightly packed.
  * Errors: INVALID_ARGUMENT (NULL, dst_size < width*height*pixel size),
  * INVALID_OPERATION (no finished frame, frame in flight, channel not
- * rendered), UNSUPPORTED (unknown channel).                                   */
+ * rendered), UNSUPPORTED (unknown channel).  Since 0.1.                       */
 ISOCAST_API isocast_status isocast_renderer_read_channel(isocast_renderer *r, isocast_channel channel,
                                                          void *dst, size_t dst_size);
-/* Colour as an 8-bit RGBA PNG. */
+/* Colour as an 8-bit RGBA PNG.  Errors: INVALID_ARGUMENT, INVALID_OPERATION,
+ * IO, OUT_OF_MEMORY.  Since 0.1.                                             */
 ISOCAST_API isocast_status isocast_renderer_write_png(isocast_renderer *r, const char *path);
-/* Depth as a 16-bit grey PNG: near..far hits mapped to 65535..1, no hit 0. */
+/* Depth as a 16-bit grey PNG: near..far hits mapped to 65535..1, no hit 0.
+ * Errors as isocast_renderer_write_png.  Since 0.1.                          */
 ISOCAST_API isocast_status isocast_renderer_write_depth_png(isocast_renderer *r, const char *path);
-/* Statistics of the last finished frame; out->size set by the caller.       */
-ISOCAST_API isocast_status isocast_renderer_get_stats(isocast_renderer *r, isocast_frame_stats *out);
-ISOCAST_API isocast_status isocast_renderer_get_thread_stats(isocast_renderer *r, uint32_t thread,
-                                                             isocast_thread_stats *out);
 
 #ifdef __cplusplus
 }
