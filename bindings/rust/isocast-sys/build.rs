@@ -8,11 +8,19 @@
 //     isocast-uninstalled.pc; for an uninstalled library an rpath is added too.
 //
 // No crates: the pkg-config lookup is three runs of the binary.
+//
+// With the `bundled` feature none of that: build/bundled.rs compiles the C
+// sources of this repository into a static library (the cc crate).
+//
 // Metadata for the build scripts of dependants: DEP_ISOCAST_LIB_DIR,
 // DEP_ISOCAST_INCLUDE (a path list) and, when an rpath is wanted,
 // DEP_ISOCAST_RPATH -- cargo passes rustc-link-arg only to this package's own
 // targets, so a dependant that wants the rpath for its tests and examples
 // emits it itself from DEP_ISOCAST_RPATH (the isocast crate does).
+
+// With `bundled`, main() uses only pkg_config_binary() and fail() of this file.
+#![cfg_attr(feature = "bundled", allow(dead_code))]
+
 use std::env;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -20,11 +28,19 @@ use std::process::Command;
 const MAJOR: u32 = 0;
 const MINOR: u32 = 1;
 
+#[cfg(feature = "bundled")]
+#[path = "build/bundled.rs"]
+mod bundled;
+
 fn main() {
     println!("cargo:rerun-if-changed=build.rs");
+    println!("cargo:rerun-if-changed=build");
     for var in ["ISOCAST_LIB_DIR", "PKG_CONFIG", "PKG_CONFIG_PATH", "PKG_CONFIG_LIBDIR", "PKG_CONFIG_SYSROOT_DIR"] {
         println!("cargo:rerun-if-env-changed={var}");
     }
+    #[cfg(feature = "bundled")]
+    bundled::build(MAJOR, MINOR);
+    #[cfg(not(feature = "bundled"))]
     match env::var_os("ISOCAST_LIB_DIR") {
         Some(dir) if !dir.is_empty() => from_lib_dir(Path::new(&dir)),
         _ => from_pkg_config(),
