@@ -16,8 +16,8 @@
 //!    from the C compiler; tests/test_abi_layout.c pins the same ones);
 //!  - MAJOR.MINOR of meson.build's project version against the Rust constants;
 //!  - that every declared function resolves at link time (`all_symbols_link`
-//!    takes the address of each one), and, when the library directory is known
-//!    and `nm` exists, that the library exports exactly the declared set.
+//!    takes the address of each one), and (`nm`) that the linked library
+//!    defines exactly the declared set.
 //!
 //! ISOCAST_HEADER may point at another isocast.h (e.g. an installed one).
 use std::collections::{BTreeMap, BTreeSet};
@@ -758,31 +758,51 @@ fn all_symbols_link() {
     assert!(v / 100 % 100 >= isocast_sys::ISOCAST_VERSION_MINOR);
 }
 
-/// The exported dynamic symbols (nm -D) of the library this crate linked, when
-/// build.rs knew its directory and nm is installed; skipped otherwise.
+/// The library this crate linked defines exactly the declared functions: a
+/// shared library exports them (`nm -D`: nothing else, the version script
+/// hides the rest); the `bundled` static archive defines them as globals
+/// beside its internal isocast__* helpers (`nm -g`).  No nm, or a shared
+/// library that cannot be located, is a failure.
 #[test]
 fn exported_symbols_match() {
-    let Some(dir) = option_env!("ISOCAST_SYS_LIB_DIR") else {
-        eprintln!("skipped: the library directory is unknown (installed library)");
-        return;
+    let (lib, args, what) = match option_env!("ISOCAST_SYS_STATIC_LIB") {
+        Some(a) => (PathBuf::from(a), ["-g", "--defined-only"], "the static archive defines"),
+        None => (shared_library(), ["-D", "--defined-only"], "the shared library exports"),
     };
-    let lib =
-        PathBuf::from(dir).join(format!("{}isocast{}", std::env::consts::DLL_PREFIX, std::env::consts::DLL_SUFFIX));
-    let out = match std::process::Command::new("nm").args(["-D", "--defined-only"]).arg(&lib).output() {
-        Ok(o) if o.status.success() => o,
-        _ => {
-            eprintln!("skipped: `nm -D {}` did not run", lib.display());
-            return;
-        }
-    };
-    let exported: BTreeSet<String> = String::from_utf8_lossy(&out.stdout)
+    let out = std::process::Command::new("nm")
+        .args(args)
+        .arg(&lib)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run nm ({e}): install binutils to check {}", lib.display()));
+    assert!(out.status.success(), "nm {}: {}", lib.display(), String::from_utf8_lossy(&out.stderr));
+    let defined: BTreeSet<String> = String::from_utf8_lossy(&out.stdout)
         .lines()
+        .filter(|l| l.split_whitespace().count() >= 2) // not the archive's "member.o:" lines
         .filter_map(|l| l.split_whitespace().last())
         .map(|s| s.split('@').next().unwrap().to_string())
-        .filter(|s| s.starts_with("isocast_"))
+        .filter(|s| s.starts_with("isocast_") && !s.starts_with("isocast__"))
         .collect();
+    assert!(!defined.is_empty(), "nm found no isocast_ symbols in {}", lib.display());
     let declared: BTreeSet<String> = parse_rust(rust_text()).functions.into_keys().collect();
-    assert_eq!(exported, declared, "{} exports a different set", lib.display());
+    assert_eq!(defined, declared, "{what} a different set ({})", lib.display());
+}
+
+/// The shared library this test binary runs with: in the directory build.rs
+/// linked from, else (an installed library found without a -L) the
+/// libisocast mapped into this process.
+fn shared_library() -> PathBuf {
+    let name = format!("{}isocast{}", std::env::consts::DLL_PREFIX, std::env::consts::DLL_SUFFIX);
+    if let Some(dir) = option_env!("ISOCAST_SYS_LIB_DIR") {
+        return PathBuf::from(dir).join(name);
+    }
+    let _ = unsafe { isocast_sys::isocast_version_number() }; // the library is loaded
+    let maps = std::fs::read_to_string("/proc/self/maps")
+        .unwrap_or_else(|e| panic!("build.rs did not report the library directory and /proc/self/maps: {e}"));
+    maps.lines()
+        .filter_map(|l| l.split_whitespace().nth(5))
+        .find(|p| PathBuf::from(p).file_name().is_some_and(|f| f.to_string_lossy().starts_with(&name)))
+        .map(PathBuf::from)
+        .unwrap_or_else(|| panic!("no {name} is mapped into this process: cannot locate the library to check"))
 }
 
 #[cfg(all(target_pointer_width = "64", not(windows)))]
