@@ -85,18 +85,39 @@ if isocast_py.found() and run_command(isocast_py, '-c', 'import pytest',
 endif
 
 # ---- Rust bindings (suite 'bindings'): cargo test against the library just built
-# bindings/rust has no crate dependencies (Cargo.lock is committed), so this
-# runs offline.  ISOCAST_LIB_DIR makes isocast-sys link this build's library
-# with an rpath to it; the cargo target dir stays inside the build directory.
+# Cargo runs in bindings/rust, whose .cargo/config.toml takes the crates of the
+# committed Cargo.lock (cc, for the optional `bundled` feature) from
+# bindings/rust/vendor, so every Rust test runs offline on a fresh machine.
+# ISOCAST_LIB_DIR makes isocast-sys link this build's library with an rpath to
+# it; the cargo target dirs stay inside the build directory.
 isocast_cargo = find_program('cargo', required: false)
+rust_dir = meson.project_source_root() / 'bindings/rust'
+rust_env = {'ISOCAST_LIB_DIR': import('fs').parent(libisocast.full_path()),
+            'CARGO_TARGET_DIR': meson.project_build_root() / 'rust-target',
+            'CARGO_TERM_COLOR': 'never'}
 if isocast_cargo.found()
   test('rust-bindings', isocast_cargo,
-       args: ['test', '--offline', '--locked',
-              '--manifest-path', meson.project_source_root() / 'bindings/rust/Cargo.toml'],
-       env: {'ISOCAST_LIB_DIR': import('fs').parent(libisocast.full_path()),
-             'CARGO_TARGET_DIR': meson.project_build_root() / 'rust-target',
-             'CARGO_TERM_COLOR': 'never'},
-       # isocast-minimal: a test compares its PNG with the same calls made from Rust
-       depends: is_variable('isocast_minimal') ? [libisocast, isocast_minimal] : [libisocast],
-       suite: 'bindings', timeout: 600)
+       args: ['test', '--offline', '--locked'],
+       env: rust_env, workdir: rust_dir,
+       depends: libisocast, suite: 'bindings', timeout: 300)
+endif
+# examples/minimal.rs against examples/minimal.c, pixel for pixel: once linked
+# to this build's library, once with `bundled` (the C sources compiled by
+# isocast-sys's build script in an emptied target dir, no ISOCAST_LIB_DIR, no
+# pkg-config for isocast; runs the whole cargo test against it first).  SKIP
+# (77) with the reason when cargo or isocast-minimal is missing.
+if python3.found()
+  rust_check = files('../bindings/rust/check_example.py')
+  rust_c_example = is_variable('isocast_minimal') ? isocast_minimal.full_path() : ''
+  rust_example_deps = is_variable('isocast_minimal') ? [libisocast, isocast_minimal] : [libisocast]
+  rust_cargo_path = isocast_cargo.found() ? isocast_cargo.full_path() : ''
+  test('rust-example', python3,
+       args: [rust_check, rust_cargo_path, rust_c_example, meson.current_build_dir() / 'rust-example'],
+       env: rust_env, workdir: rust_dir,
+       depends: rust_example_deps, suite: 'bindings', timeout: 300)
+  test('rust-bundled', python3,
+       args: [rust_check, rust_cargo_path, rust_c_example, meson.project_build_root() / 'rust-bundled-target',
+              '--bundled'],
+       env: rust_env, workdir: rust_dir,
+       depends: rust_example_deps, suite: 'bindings', timeout: 300)
 endif

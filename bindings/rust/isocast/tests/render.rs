@@ -423,33 +423,3 @@ fn isovalue_and_camera_change_the_image() {
     r.render_simple().unwrap();
     assert!(r.read_depth().unwrap().iter().any(|d| d.is_finite()));
 }
-
-/// examples/minimal.rs and examples/minimal.c write the same PNG: the C
-/// program from the meson build directory (skipped if it is not there) and the
-/// same calls made here.
-#[test]
-fn same_png_as_the_c_minimal_example() {
-    let Some(dir) = std::env::var_os("ISOCAST_LIB_DIR") else {
-        eprintln!("skipped: ISOCAST_LIB_DIR is not set");
-        return;
-    };
-    let exe = std::path::Path::new(&dir).join("examples").join("isocast-minimal");
-    if !exe.exists() {
-        eprintln!("skipped: {} is not built", exe.display());
-        return;
-    }
-    let c_png = TempFile::new("minimal-c.png");
-    let status = std::process::Command::new(&exe).arg(&c_png.0).output().unwrap();
-    assert!(status.status.success(), "{}", String::from_utf8_lossy(&status.stderr));
-
-    let volume = Volume::generate(Generator::MarschnerLobb, [64, 64, 64], 0).unwrap();
-    let index = Index::build(&volume, 0, 0).unwrap();
-    let mut r = Renderer::new(&index).unwrap();
-    r.set_int(Param::ImageWidth, 512).unwrap();
-    r.set_int(Param::ImageHeight, 512).unwrap();
-    r.set_orbit(60.0, 30.0, 1.0).unwrap();
-    r.render_simple().unwrap();
-    let rs_png = TempFile::new("minimal-rs.png");
-    r.write_png(&rs_png.0).unwrap();
-    assert!(std::fs::read(&c_png.0).unwrap() == std::fs::read(&rs_png.0).unwrap(), "the PNGs differ");
-}

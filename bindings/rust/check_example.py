@@ -1,0 +1,166 @@
+#!/usr/bin/env python3
+"""Runs examples/minimal.rs and compares its PNG with examples/minimal.c's.
+
+    check_example.py CARGO C_EXAMPLE WORKDIR [--bundled]
+
+meson runs it (tests/meson.build, suite 'bindings') from bindings/rust, where
+.cargo/config.toml makes cargo take the vendored crates, so it runs offline.
+
+  default    `cargo run --example minimal` linked to the meson build's library
+             (ISOCAST_LIB_DIR and CARGO_TARGET_DIR come from meson's env).
+  --bundled  the `bundled` feature in an emptied target directory WORKDIR, with
+             ISOCAST_LIB_DIR and PKG_CONFIG_PATH removed: the C library is
+             compiled from source by isocast-sys's build script.  Runs the
+             whole `cargo test` against that library, then the example.
+
+Both renders are deterministic (the same calls, the same library sources), so
+the decoded RGBA pixels must be equal, tolerance 0 (and the files too: the same
+libpng and zlib write them).  The PNG is decoded here with zlib alone, not with
+the library under test.  Exit status 77 (meson: SKIP) with the reason when
+cargo or the C example is missing; never a silent pass.
+"""
+import os
+import shutil
+import struct
+import subprocess
+import sys
+import zlib
+
+SKIP = 77
+
+
+def skip(reason):
+    print("SKIP: " + reason)
+    sys.exit(SKIP)
+
+
+def fail(reason):
+    print("FAIL: " + reason)
+    sys.exit(1)
+
+
+def decode_png(path):
+    """(width, height, rows of RGBA bytes) of an 8-bit RGB/RGBA, non-interlaced PNG."""
+    data = open(path, "rb").read()
+    if data[:8] != b"\x89PNG\r\n\x1a\n":
+        fail("%s is not a PNG" % path)
+    pos, idat, hdr = 8, b"", None
+    while pos < len(data):
+        (n,) = struct.unpack(">I", data[pos:pos + 4])
+        kind, body = data[pos + 4:pos + 8], data[pos + 8:pos + 8 + n]
+        if zlib.crc32(kind + body) != struct.unpack(">I", data[pos + 8 + n:pos + 12 + n])[0]:
+            fail("%s: bad CRC in chunk %r" % (path, kind))
+        if kind == b"IHDR":
+            hdr = struct.unpack(">IIBBBBB", body)
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + n
+    width, height, depth, ctype, _, _, interlace = hdr
+    if depth != 8 or ctype not in (2, 6) or interlace:
+        fail("%s: depth %d, colour type %d, interlace %d: not decoded here" % (path, depth, ctype, interlace))
+    bpp = 4 if ctype == 6 else 3
+    raw, stride = zlib.decompress(idat), width * bpp
+    rows, prev = [], bytearray(stride)
+    for y in range(height):
+        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = line[i - bpp] if i >= bpp else 0
+            b, c = prev[i], prev[i - bpp] if i >= bpp else 0
+            if f == 1:
+                line[i] = (line[i] + a) & 255
+            elif f == 2:
+                line[i] = (line[i] + b) & 255
+            elif f == 3:
+                line[i] = (line[i] + (a + b) // 2) & 255
+            elif f == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+            elif f != 0:
+                fail("%s: filter type %d" % (path, f))
+        prev = line
+        if bpp == 3:                               # as RGBA, opaque
+            line = b"".join(bytes(line[i:i + 3]) + b"\xff" for i in range(0, stride, 3))
+        rows.append(bytes(line))
+    return width, height, rows
+
+
+def compare(rs_png, c_png):
+    w1, h1, a = decode_png(rs_png)
+    w2, h2, b = decode_png(c_png)
+    if (w1, h1) != (w2, h2):
+        fail("minimal.rs wrote %dx%d, minimal.c %dx%d" % (w1, h1, w2, h2))
+    if (w1, h1) != (512, 512):
+        fail("the examples render 512x512, the PNGs are %dx%d" % (w1, h1))
+    colours = {row[i:i + 4] for row in a for i in range(0, len(row), 4)}
+    if len(colours) < 16:
+        fail("minimal.rs's image has %d colours: no shaded surface" % len(colours))
+    diff = [(x, y) for y in range(h1) for x in range(w1) if a[y][4 * x:4 * x + 4] != b[y][4 * x:4 * x + 4]]
+    if diff:
+        x, y = diff[0]
+        fail("%d of %d pixels differ (tolerance 0); first at (%d, %d): rs %s, c %s"
+             % (len(diff), w1 * h1, x, y, a[y][4 * x:4 * x + 4].hex(), b[y][4 * x:4 * x + 4].hex()))
+    same_file = open(rs_png, "rb").read() == open(c_png, "rb").read()
+    print("%dx%d, %d colours: every pixel equal; the files are %s" %
+          (w1, h1, len(colours), "identical" if same_file else "different bytes (other libpng/zlib)"))
+
+
+def run(cmd, env, what, timeout):
+    print("+ " + " ".join(cmd), flush=True)
+    try:
+        r = subprocess.run(cmd, env=env, timeout=timeout, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+    except subprocess.TimeoutExpired:
+        fail("%s took more than %d s" % (what, timeout))
+    out = r.stdout.decode("utf-8", "replace")
+    if r.returncode != 0:
+        print(out[-20000:])
+        fail("%s exited with %d" % (what, r.returncode))
+    return out
+
+
+def main(argv):
+    bundled = "--bundled" in argv
+    args = [a for a in argv[1:] if a != "--bundled"]
+    if len(args) != 3:
+        fail("usage: check_example.py CARGO C_EXAMPLE WORKDIR [--bundled]")
+    cargo, c_example, work = args
+    cargo = cargo or shutil.which("cargo") or ""
+    if not cargo or not os.access(cargo, os.X_OK):
+        skip("cargo is not installed (Rust bindings not built)")
+    env = dict(os.environ, CARGO_TERM_COLOR="never")
+    features = []
+    if bundled:
+        # A clean target directory and nothing that could find a built libisocast.
+        env.pop("ISOCAST_LIB_DIR", None)
+        env["PKG_CONFIG_PATH"] = ""
+        env.pop("LD_LIBRARY_PATH", None)
+        env["CARGO_TARGET_DIR"] = work
+        shutil.rmtree(work, ignore_errors=True)
+        features = ["--features", "bundled"]
+        out = run([cargo, "test", "--offline", "--locked"] + features, env, "cargo test --features bundled", 280)
+        if "test result: ok." not in out or "FAILED" in out:
+            fail("cargo test --features bundled ran no passing test suite:\n" + out[-4000:])
+        print("\n".join(line for line in out.splitlines() if line.startswith("test result")))
+    os.makedirs(work, exist_ok=True)
+    rs_png, c_png = os.path.join(work, "minimal-rs.png"), os.path.join(work, "minimal-c.png")
+    for p in (rs_png, c_png):
+        if os.path.exists(p):
+            os.remove(p)
+    out = run([cargo, "run", "--offline", "--locked", "--quiet"] + features +
+              ["--example", "minimal", "--", rs_png], env, "cargo run --example minimal", 280)
+    if out.strip().splitlines()[-1:] != ["wrote " + rs_png]:
+        fail("examples/minimal.rs printed %r, not 'wrote %s'" % (out.strip(), rs_png))
+    if bundled:
+        exe = os.path.join(work, "debug", "examples", "minimal")
+        if b"libisocast.so" in open(exe, "rb").read():
+            fail("%s names libisocast.so: the bundled build linked a shared library" % exe)
+    if not c_example or not os.access(c_example, os.X_OK):
+        skip("minimal.rs ran, but the C example isocast-minimal is not built (meson -Dexamples=false): "
+             "nothing to compare its PNG with")
+    run([c_example, c_png], dict(os.environ), "isocast-minimal", 120)
+    compare(rs_png, c_png)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
