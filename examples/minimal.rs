@@ -1,8 +1,14 @@
 //! minimal.rs - the smallest complete isocast program in Rust: generate a
 //! volume, build its index, render one frame and save it as a PNG.  The same
-//! calls as minimal.c, so the two write identical PNGs.
+//! calls as minimal.c, so the two write identical PNGs (meson's rust-example
+//! and rust-bundled tests compare them pixel for pixel).
 //!
-//!     cargo run --example minimal [out.png]        (default: minimal_rs.png)
+//! From bindings/rust, linked to a meson build or compiling the C sources:
+//!
+//!     ISOCAST_LIB_DIR=$PWD/../../build cargo run --example minimal [out.png]
+//!     cargo run --features bundled --example minimal [out.png]
+//!
+//! (default out.png: minimal_rs.png)
 //!
 //! Every call returns a Result; an Error carries the status name and the
 //! library's message for the failure.
