@@ -11,7 +11,10 @@ meson runs it (tests/meson.build, suite 'bindings') from bindings/rust, where
   --bundled  the `bundled` feature in an emptied target directory WORKDIR, with
              ISOCAST_LIB_DIR and PKG_CONFIG_PATH removed: the C library is
              compiled from source by isocast-sys's build script.  Runs the
-             whole `cargo test` against that library, then the example.
+             whole `cargo test` against that library, compares its generated
+             isocast_version.h with meson's (in ISOCAST_LIB_DIR, the meson
+             build dir), then builds the example with no pkg-config at all
+             (libpng and zlib as plain -lpng -lz) and runs it.
 
 Both renders are deterministic (the same calls, the same library sources), so
 the decoded RGBA pixels must be equal, tolerance 0 (and the files too: the same
@@ -19,11 +22,13 @@ libpng and zlib write them).  The PNG is decoded here with zlib alone, not with
 the library under test.  Exit status 77 (meson: SKIP) with the reason when
 cargo or the C example is missing; never a silent pass.
 """
+import glob
 import os
 import shutil
 import struct
 import subprocess
 import sys
+import time
 import zlib
 
 SKIP = 77
@@ -105,8 +110,24 @@ def compare(rs_png, c_png):
           (w1, h1, len(colours), "identical" if same_file else "different bytes (other libpng/zlib)"))
 
 
+def check_version_header(work, meson_build):
+    """The bundled build's isocast_version.h is the one meson generated."""
+    ours = glob.glob(os.path.join(work, "debug", "build", "isocast-sys-*", "out", "include", "isocast",
+                                  "isocast_version.h"))
+    theirs = os.path.join(meson_build, "include", "isocast", "isocast_version.h")
+    if len(ours) != 1:
+        fail("expected one isocast_version.h under %s, found %r" % (work, ours))
+    if not meson_build or not os.path.isfile(theirs):
+        skip("the bundled build passed its tests, but meson's isocast_version.h (%s) is not there to "
+             "compare with: ISOCAST_LIB_DIR should name the meson build directory" % theirs)
+    if open(ours[0], "rb").read() != open(theirs, "rb").read():
+        fail("%s differs from meson's %s" % (ours[0], theirs))
+    print("isocast_version.h: the same as meson's")
+
+
 def run(cmd, env, what, timeout):
     print("+ " + " ".join(cmd), flush=True)
+    start = time.monotonic()
     try:
         r = subprocess.run(cmd, env=env, timeout=timeout, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
     except subprocess.TimeoutExpired:
@@ -115,6 +136,7 @@ def run(cmd, env, what, timeout):
     if r.returncode != 0:
         print(out[-20000:])
         fail("%s exited with %d" % (what, r.returncode))
+    print("  (%.1f s)" % (time.monotonic() - start))
     return out
 
 
@@ -129,6 +151,7 @@ def main(argv):
         skip("cargo is not installed (Rust bindings not built)")
     env = dict(os.environ, CARGO_TERM_COLOR="never")
     features = []
+    meson_build = os.environ.get("ISOCAST_LIB_DIR", "")
     if bundled:
         # A clean target directory and nothing that could find a built libisocast.
         env.pop("ISOCAST_LIB_DIR", None)
@@ -141,13 +164,20 @@ def main(argv):
         if "test result: ok." not in out or "FAILED" in out:
             fail("cargo test --features bundled ran no passing test suite:\n" + out[-4000:])
         print("\n".join(line for line in out.splitlines() if line.startswith("test result")))
+        check_version_header(work, meson_build)
+        # The example: libpng and zlib without pkg-config (plain -lpng -lz).
+        env["PKG_CONFIG"] = os.path.join(work, "no-such-pkg-config")
     os.makedirs(work, exist_ok=True)
     rs_png, c_png = os.path.join(work, "minimal-rs.png"), os.path.join(work, "minimal-c.png")
     for p in (rs_png, c_png):
         if os.path.exists(p):
             os.remove(p)
-    out = run([cargo, "run", "--offline", "--locked", "--quiet"] + features +
+    out = run([cargo, "run", "--offline", "--locked"] + features +
               ["--example", "minimal", "--", rs_png], env, "cargo run --example minimal", 280)
+    if bundled and "linking -lpng -lz" not in out:
+        fail("the bundled build did not fall back to -lpng -lz without pkg-config:\n" + out[-4000:])
+    if bundled:
+        print("without pkg-config: " + next(l for l in out.splitlines() if "linking -lpng -lz" in l).strip())
     if out.strip().splitlines()[-1:] != ["wrote " + rs_png]:
         fail("examples/minimal.rs printed %r, not 'wrote %s'" % (out.strip(), rs_png))
     if bundled:

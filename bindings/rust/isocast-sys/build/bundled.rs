@@ -6,8 +6,11 @@
 // Nothing of the sources is copied here: the version header is made in
 // OUT_DIR from include/isocast/isocast_version.h.in and the version of the
 // root meson.build, and the source list is the root meson.build's
-// `isocast_sources` (every src/*.c if that list cannot be read), so the
-// crate follows the meson build as files come and go.
+// `isocast_sources`, so the crate follows the meson build as files come and
+// go (build/meson.rs reads them).
+#[path = "meson.rs"]
+mod meson;
+
 use std::env;
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -18,9 +21,8 @@ pub fn build(major: u32, minor: u32) {
         println!("cargo:warning=isocast-sys: the `bundled` feature is on, so ISOCAST_LIB_DIR is not used");
     }
     let root = source_root();
-    let meson = read(&root.join("meson.build"));
-    let version = project_version(&meson)
-        .unwrap_or_else(|| super::fail("bundled: no `version: 'X.Y.Z'` in the project() call of meson.build"));
+    let meson_build = read(&root.join("meson.build"));
+    let version = meson::project_version(&meson_build).unwrap_or_else(|e| super::fail(&format!("bundled: {e}")));
     if version[0] != major || version[1] != minor {
         super::fail(&format!(
             "bundled: the sources are isocast {}.{}.{}, but these bindings need >= {major}.{minor} and < {major}.{}",
@@ -35,7 +37,7 @@ pub fn build(major: u32, minor: u32) {
     let gen_include = out.join("include");
     write_version_header(&root, &gen_include.join("isocast").join("isocast_version.h"), version);
 
-    let sources = sources(&root, &meson);
+    let sources = sources(&root, &meson_build);
     let mut build = cc::Build::new();
     build
         .files(&sources)
@@ -97,82 +99,27 @@ fn read(path: &Path) -> String {
     fs::read_to_string(path).unwrap_or_else(|e| super::fail(&format!("bundled: cannot read {}: {e}", path.display())))
 }
 
-/// The `version: 'X.Y.Z'` of meson.build's project() call.
-fn project_version(meson: &str) -> Option<[u32; 3]> {
-    let call = &meson[meson.find("project(")?..];
-    let call = &call[..call.find(')')?];
-    let after = &call[call.find("version")? + "version".len()..];
-    let after = after.trim_start().strip_prefix(':')?.trim_start().strip_prefix('\'')?;
-    let text = &after[..after.find('\'')?];
-    let mut parts = text.split('.').map(|p| p.parse::<u32>().ok());
-    let v = [parts.next()??, parts.next()??, parts.next()??];
-    parts.next().is_none().then_some(v)
-}
-
-/// meson's configure_file() of include/isocast/isocast_version.h.in, into OUT_DIR.
+/// include/isocast/isocast_version.h.in configured as meson does, into OUT_DIR.
 fn write_version_header(root: &Path, dest: &Path, v: [u32; 3]) {
-    let template = read(&root.join("include/isocast/isocast_version.h.in"));
-    let text = template
-        .replace("@ISOCAST_VERSION_MAJOR@", &v[0].to_string())
-        .replace("@ISOCAST_VERSION_MINOR@", &v[1].to_string())
-        .replace("@ISOCAST_VERSION_PATCH@", &v[2].to_string())
-        .replace("@ISOCAST_VERSION@", &format!("{}.{}.{}", v[0], v[1], v[2]));
-    // A variable the template gained (and meson.build fills in) must be added here too.
-    if let Some(at) = text.find('@') {
-        if let Some(len) = text[at + 1..].find('@') {
-            let var = &text[at..at + len + 2];
-            if var.len() > 2 && var[1..var.len() - 1].bytes().all(|b| b.is_ascii_uppercase() || b == b'_') {
-                super::fail(&format!("bundled: isocast_version.h.in uses {var}, which build/bundled.rs does not set"));
-            }
-        }
-    }
+    let text = meson::version_header(&read(&root.join("include/isocast/isocast_version.h.in")), v)
+        .unwrap_or_else(|e| super::fail(&format!("bundled: {e}")));
     fs::create_dir_all(dest.parent().unwrap()).unwrap();
     fs::write(dest, text).unwrap_or_else(|e| super::fail(&format!("bundled: cannot write {}: {e}", dest.display())));
 }
 
-/// The C files of the library: meson.build's `isocast_sources = files(...)`,
-/// or every src/*.c when that list is not there.
-fn sources(root: &Path, meson: &str) -> Vec<PathBuf> {
-    let files = match meson_sources(meson) {
-        Some(list) => list.into_iter().map(|f| root.join(f)).collect(),
-        None => {
-            println!(
-                "cargo:warning=isocast-sys: no `isocast_sources = files(...)` in meson.build; compiling every src/*.c"
-            );
-            let mut all: Vec<PathBuf> = fs::read_dir(root.join("src"))
-                .unwrap_or_else(|e| super::fail(&format!("bundled: cannot list {}/src: {e}", root.display())))
-                .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.extension().is_some_and(|x| x == "c"))
-                .collect();
-            all.sort();
-            all
-        }
-    };
-    if files.is_empty() {
-        super::fail("bundled: the library's source list is empty");
-    }
+/// The C files of the library: meson.build's `isocast_sources = files(...)`.
+fn sources(root: &Path, meson_build: &str) -> Vec<PathBuf> {
+    let files: Vec<PathBuf> = meson::library_sources(meson_build)
+        .unwrap_or_else(|e| super::fail(&format!("bundled: {e}")))
+        .into_iter()
+        .map(|f| root.join(f))
+        .collect();
     for f in &files {
         if !f.is_file() {
             super::fail(&format!("bundled: meson.build lists {}, which does not exist", f.display()));
         }
     }
     files
-}
-
-/// The quoted names inside `isocast_sources = files( ... )`, comments skipped.
-fn meson_sources(meson: &str) -> Option<Vec<String>> {
-    let code: String = meson.lines().map(|l| l.split('#').next().unwrap()).collect::<Vec<_>>().join("\n");
-    let mut rest = code.as_str();
-    let args = loop {
-        let at = rest.find("isocast_sources")?;
-        let after = rest[at + "isocast_sources".len()..].trim_start();
-        if let Some(call) = after.strip_prefix('=').map(str::trim_start).and_then(|r| r.strip_prefix("files(")) {
-            break &call[..call.find(')')?];
-        }
-        rest = &rest[at + 1..];
-    };
-    // 'a', 'b', ...: the odd pieces between quotes are the names.
-    Some(args.split('\'').skip(1).step_by(2).map(str::to_string).collect())
 }
 
 /// libpng and zlib: from the pkg-config binary when it knows them, else
