@@ -139,18 +139,7 @@ static int FN(isocast__trace_block)(const isocast__trace_ctx *ctx, const isocast
     double plane[3];
     seg s[4];
     int n, i, a;
-    if (x->block == 4) {
-        ctx->count->steps++;
-        for (a = 0; a < 3; a++) plane[a] = (double)c[a] + 2.0;
-        n = split_segments(ray, has, plane, t0, t1, s);
-        for (i = 0; i < n; i++) {
-            uint32_t lc[3];
-            if (!NIB_HITS(nib[s[i].oct], &in)) continue;
-            for (a = 0; a < 3; a++) lc[a] = c[a] + 2u * (uint32_t)((s[i].oct >> a) & 1);
-            if (FN(trace_leaf)(ctx, ray, lc, s[i].ta, s[i].tb, hit)) return 1;
-        }
-        return 0;
-    }
+    if (x->block == 4) return FN(trace_quad)(ctx, ray, c, nib, &in, t0, t1, hit);   /* a block is one 4^3 node */
     ctx->count->steps++;
     for (a = 0; a < 3; a++) plane[a] = (double)c[a] + 4.0;
     n = split_segments(ray, has, plane, t0, t1, s);

@@ -1,5 +1,7 @@
 /* test_hybrid.c - the hybrid mode returns the standard mode's hits, bit for bit,
- * for every k, packet size, block size, projection and view. */
+ * for every k, packet size, adaptive setting, block size, projection, view,
+ * image size and volume placement.  The reference renderer is set to the
+ * standard mode and reads it back (hybrid is the default). */
 #include "testutil.h"
 
 #include <math.h>
@@ -9,13 +11,17 @@
 
 #define W 64
 #define H 48
+#define MAXW 64
+#define MAXH 48
 
 typedef struct image {
-    float    depth[W * H];
-    uint32_t cell[W * H];
-    uint8_t  rgba[W * H * 4];
+    int      w, h;
+    float    depth[MAXW * MAXH];
+    uint32_t cell[MAXW * MAXH];
+    uint8_t  rgba[MAXW * MAXH * 4];
 } image;
 
+/* inside: 1 an eye inside the volume, 2 an eye exactly on block planes */
 typedef struct view {
     int    ortho, inside;
     double phi, theta, zoom;
@@ -28,7 +34,13 @@ static void set_vec(isocast_renderer *r, isocast_param p, double x, double y, do
     assert_ok(isocast_renderer_set_vec3(r, p, v));
 }
 
-static void apply_view(isocast_renderer *r, const isocast_volume_info *vi, const view *v)
+/* World position of index-space point q. */
+static double world(const isocast_volume_info *vi, int a, double q)
+{
+    return (double)(&vi->origin.x)[a] + q * (double)(&vi->spacing.x)[a];
+}
+
+static void apply_view(isocast_renderer *r, const isocast_volume_info *vi, const view *v, uint32_t block)
 {
     double c[3], ext = 0.0;
     int a;
@@ -38,11 +50,19 @@ static void apply_view(isocast_renderer *r, const isocast_volume_info *vi, const
     }
     assert_ok(isocast_renderer_set_orbit(r, (float)v->phi, (float)v->theta, (float)v->zoom));
     if (v->inside) {
-        /* an eye inside the volume (and inside a block), looking across it */
+        /* an eye inside the volume looking across it: inside a block, or
+         * exactly on a block corner (three block planes; the world position
+         * is exact in float for the spacings used here) */
         const double deg = 3.14159265358979323846 / 180.0;
-        set_vec(r, ISOCAST_PARAM_CAMERA_EYE, c[0] * 0.7 + 0.31, c[1] * 1.2 + 0.17, c[2] * 0.9 + 0.43);
-        set_vec(r, ISOCAST_PARAM_CAMERA_TARGET, c[0] + ext * sin(v->phi * deg) * cos(v->theta * deg),
-                c[1] + ext * sin(v->phi * deg) * sin(v->theta * deg), c[2] + ext * cos(v->phi * deg));
+        double e[3], t[3];
+        for (a = 0; a < 3; a++) {
+            e[a] = v->inside == 2 ? (double)(block * (uint32_t)(c[a] / block)) : c[a] * (a == 1 ? 1.2 : 0.8) + 0.31;
+        }
+        t[0] = e[0] + ext * sin(v->phi * deg) * cos(v->theta * deg);
+        t[1] = e[1] + ext * sin(v->phi * deg) * sin(v->theta * deg);
+        t[2] = e[2] + ext * cos(v->phi * deg);
+        set_vec(r, ISOCAST_PARAM_CAMERA_EYE, world(vi, 0, e[0]), world(vi, 1, e[1]), world(vi, 2, e[2]));
+        set_vec(r, ISOCAST_PARAM_CAMERA_TARGET, world(vi, 0, t[0]), world(vi, 1, t[1]), world(vi, 2, t[2]));
         assert_ok(isocast_renderer_set_float(r, ISOCAST_PARAM_CAMERA_FOVY, 70.0f));
     }
     if (v->ortho) {
@@ -53,6 +73,12 @@ static void apply_view(isocast_renderer *r, const isocast_volume_info *vi, const
 
 static void render(isocast_renderer *r, image *img, isocast_frame_stats *st)
 {
+    int32_t w, h;
+    assert_ok(isocast_renderer_get_int(r, ISOCAST_PARAM_IMAGE_WIDTH, &w));
+    assert_ok(isocast_renderer_get_int(r, ISOCAST_PARAM_IMAGE_HEIGHT, &h));
+    assert_true(w <= MAXW && h <= MAXH);
+    img->w = w;
+    img->h = h;
     assert_ok(isocast_renderer_render_sync(r, NULL, NULL));
     assert_ok(isocast_renderer_read_channel(r, ISOCAST_CHANNEL_DEPTH, img->depth, sizeof img->depth));
     assert_ok(isocast_renderer_read_channel(r, ISOCAST_CHANNEL_CELL, img->cell, sizeof img->cell));
@@ -62,20 +88,27 @@ static void render(isocast_renderer *r, image *img, isocast_frame_stats *st)
 
 static void assert_same(const image *a, const image *b, const char *what)
 {
-    int i;
-    for (i = 0; i < W * H; i++)
+    int i, W_ = a->w;
+    assert_int_equal(a->w, b->w);
+    assert_int_equal(a->h, b->h);
+    for (i = 0; i < a->w * a->h; i++)
         if (memcmp(&a->depth[i], &b->depth[i], sizeof(float)) || a->cell[i] != b->cell[i] ||
             memcmp(a->rgba + 4 * i, b->rgba + 4 * i, 4))
-            fail_msg("%s: pixel (%d,%d): standard t=%.9g cell %u, hybrid t=%.9g cell %u", what, i % W, i / W,
+            fail_msg("%s: pixel (%d,%d): standard t=%.9g cell %u, hybrid t=%.9g cell %u", what, i % W_, i / W_,
                      (double)a->depth[i], a->cell[i], (double)b->depth[i], b->cell[i]);
 }
 
-static isocast_renderer *renderer_for(isocast_index *x)
+/* A renderer of w x h pixels in `mode`, read back to be sure. */
+static isocast_renderer *renderer_for(isocast_index *x, int32_t mode, int w, int h)
 {
     isocast_renderer *r = NULL;
+    int32_t got = 0;
     assert_ok(isocast_renderer_create(&r, x));
-    assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_IMAGE_WIDTH, W));
-    assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_IMAGE_HEIGHT, H));
+    assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_RENDER_MODE, mode));
+    assert_ok(isocast_renderer_get_int(r, ISOCAST_PARAM_RENDER_MODE, &got));
+    assert_int_equal(got, mode);
+    assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_IMAGE_WIDTH, w));
+    assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_IMAGE_HEIGHT, h));
     assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_NUM_THREADS, 2));
     assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_CHANNELS,
                                        ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_COLOR) |
@@ -85,9 +118,10 @@ static isocast_renderer *renderer_for(isocast_index *x)
 }
 
 /* Compares the modes for one volume over the paper's six angles (Far and
- * Close), orthographic views and cameras inside the volume, cycling through
- * k and the packet sizes; returns the number of hits compared. */
-static uint64_t compare_volume(isocast_volume *v, uint32_t block, int full_sweep)
+ * Close), orthographic views, cameras inside the volume and on block
+ * planes, at w x h pixels, cycling through k and the packet sizes with the
+ * adaptive block size both off and on; returns the number of hits compared. */
+static uint64_t compare_volume(isocast_volume *v, uint32_t block, int full_sweep, int w, int h)
 {
     static const int ks[] = {1, 2, 3, 8, 22, 64};
     static const int packets[] = {1, 2, 4};
@@ -100,7 +134,7 @@ static uint64_t compare_volume(isocast_volume *v, uint32_t block, int full_sweep
     view views[32];
     int nv = 0, i, j, combo = 0;
     uint64_t hits = 0;
-    char what[160];
+    char what[200];
     d.block_size = block;
     assert_ok(isocast_volume_get_info(v, &vi));
     assert_ok(isocast_index_build(&x, v, &d));
@@ -113,29 +147,34 @@ static uint64_t compare_volume(isocast_volume *v, uint32_t block, int full_sweep
     {
         view o1 = {1, 0, 45, 22.5, 1.0}, o2 = {1, 0, 75, 45, 3.0}, o3 = {1, 0, 0, 0, 1.0};
         view in1 = {0, 1, 60, 30, 1.0}, in2 = {0, 1, 100, 200, 1.0}, in3 = {1, 1, 30, 120, 1.0};
+        view pl1 = {0, 2, 60, 30, 1.0}, pl2 = {0, 2, 90, 0, 1.0}, pl3 = {1, 2, 120, 250, 1.0};
         views[nv++] = o1; views[nv++] = o2; views[nv++] = o3;
         views[nv++] = in1; views[nv++] = in2; views[nv++] = in3;
+        views[nv++] = pl1; views[nv++] = pl2; views[nv++] = pl3;
     }
-    std_r = renderer_for(x);
-    hyb_r = renderer_for(x);
-    assert_ok(isocast_renderer_set_int(hyb_r, ISOCAST_PARAM_RENDER_MODE, ISOCAST_MODE_HYBRID));
+    std_r = renderer_for(x, ISOCAST_MODE_STANDARD, w, h);
+    hyb_r = renderer_for(x, ISOCAST_MODE_HYBRID, w, h);
     for (i = 0; i < nv; i++) {
         isocast_frame_stats st = ISOCAST_FRAME_STATS_INIT;
-        int kk, kmax = full_sweep ? 6 * 3 * 2 : 1;
-        apply_view(std_r, &vi, &views[i]);
+        int kk, kmax = full_sweep ? 6 * 3 * 2 : 2;
+        apply_view(std_r, &vi, &views[i], block);
         render(std_r, a, &st);
+        assert_int_equal(st.render_mode, ISOCAST_MODE_STANDARD);
         hits += st.hits;
-        apply_view(hyb_r, &vi, &views[i]);
+        apply_view(hyb_r, &vi, &views[i], block);
         for (kk = 0; kk < kmax; kk++, combo++) {
-            int c = full_sweep ? kk : combo;
-            int k = ks[c % 6], pk = packets[(c / 6) % 3], adaptive = (c / 18) % 2;
+            isocast_frame_stats hs = ISOCAST_FRAME_STATS_INIT;
+            int c = full_sweep ? kk : combo / 2;
+            int k = ks[c % 6], pk = packets[(c / 6) % 3];
+            int adaptive = full_sweep ? (c / 18) % 2 : kk;     /* every view both ways */
             assert_ok(isocast_renderer_set_int(hyb_r, ISOCAST_PARAM_HYBRID_K, k));
             assert_ok(isocast_renderer_set_int(hyb_r, ISOCAST_PARAM_HYBRID_PACKET, pk));
             assert_ok(isocast_renderer_set_int(hyb_r, ISOCAST_PARAM_HYBRID_ADAPTIVE, adaptive));
-            render(hyb_r, b, NULL);
-            snprintf(what, sizeof what, "dims %ux%ux%u block %u view %d (phi %g theta %g zoom %g ortho %d inside %d) k %d packet %d adaptive %d",
-                     vi.dims[0], vi.dims[1], vi.dims[2], block, i, views[i].phi, views[i].theta, views[i].zoom,
-                     views[i].ortho, views[i].inside, k, pk, adaptive);
+            render(hyb_r, b, &hs);
+            assert_int_equal(hs.render_mode, ISOCAST_MODE_HYBRID);
+            snprintf(what, sizeof what, "dims %ux%ux%u block %u view %d (phi %g theta %g zoom %g ortho %d inside %d) "
+                     "%dx%d k %d packet %d adaptive %d", vi.dims[0], vi.dims[1], vi.dims[2], block, i, views[i].phi,
+                     views[i].theta, views[i].zoom, views[i].ortho, views[i].inside, w, h, k, pk, adaptive);
             assert_same(a, b, what);
         }
     }
@@ -161,16 +200,66 @@ static isocast_volume *generate(isocast_generator g, uint32_t nx, uint32_t ny, u
 static void every_generator_matches(void **state)
 {
     static const isocast_generator gens[] = {ISOCAST_GEN_MARSCHNER_LOBB, ISOCAST_GEN_SPHERE, ISOCAST_GEN_TORUS,
-                                             ISOCAST_GEN_NESTED_SPHERES, ISOCAST_GEN_TURBULENCE};
+                                             ISOCAST_GEN_NESTED_SPHERES, ISOCAST_GEN_TURBULENCE,
+                                             ISOCAST_GEN_HEAD_PHANTOM};
     size_t g;
     uint32_t block;
     (void)state;
     for (g = 0; g < sizeof gens / sizeof gens[0]; g++)
         for (block = 4; block <= 8; block += 4) {
             isocast_volume *v = generate(gens[g], 37, 61, 19);
-            assert_true(compare_volume(v, block, 0) > 0);
+            assert_true(compare_volume(v, block, 0, W, H) > 0);
             isocast_volume_release(v);
         }
+}
+
+/* The samples of v placed at a non-zero origin with anisotropic spacing. */
+static isocast_volume *placed(const isocast_volume *v, const float spacing[3], const float origin[3])
+{
+    isocast_volume_info vi = ISOCAST_VOLUME_INFO_INIT;
+    isocast_volume_desc d = ISOCAST_VOLUME_DESC_INIT;
+    isocast_volume *out = NULL;
+    float *f;
+    uint32_t x, y, z;
+    size_t i = 0;
+    assert_ok(isocast_volume_get_info(v, &vi));
+    f = (float *)malloc((size_t)vi.dims[0] * vi.dims[1] * vi.dims[2] * sizeof *f);
+    for (z = 0; z < vi.dims[2]; z++)
+        for (y = 0; y < vi.dims[1]; y++)
+            for (x = 0; x < vi.dims[0]; x++) {
+                double s;
+                assert_ok(isocast_volume_get_value(v, x, y, z, &s));
+                f[i++] = (float)s;
+            }
+    memcpy(d.dims, vi.dims, sizeof d.dims);
+    d.type = ISOCAST_SCALAR_F32;
+    d.spacing.x = spacing[0]; d.spacing.y = spacing[1]; d.spacing.z = spacing[2];
+    d.origin.x = origin[0]; d.origin.y = origin[1]; d.origin.z = origin[2];
+    d.data = f;
+    d.data_size = i * sizeof *f;
+    assert_ok(isocast_volume_create(&out, &d));         /* copies */
+    free(f);
+    return out;
+}
+
+/* Anisotropic spacing, a non-zero origin and odd image sizes (63x47: partial
+ * tiles and packets at the right and bottom edges). */
+static void placement_and_odd_sizes_match(void **state)
+{
+    static const float spacing[3] = {0.75f, 1.25f, 2.5f}, origin[3] = {-12.5f, 3.25f, 40.0f};
+    static const isocast_generator gens[] = {ISOCAST_GEN_MARSCHNER_LOBB, ISOCAST_GEN_TURBULENCE};
+    size_t g;
+    uint32_t block;
+    (void)state;
+    for (g = 0; g < 2; g++) {
+        isocast_volume *v = generate(gens[g], 33, 29, 21), *p = placed(v, spacing, origin);
+        for (block = 4; block <= 8; block += 4) {
+            assert_true(compare_volume(p, block, 0, 63, 47) > 0);
+            assert_true(compare_volume(v, block, 0, 63, 47) > 0);
+        }
+        isocast_volume_release(p);
+        isocast_volume_release(v);
+    }
 }
 
 /* Every k x packet x adaptive combination on one field, both block sizes. */
@@ -180,7 +269,7 @@ static void full_sweep_matches(void **state)
     (void)state;
     for (block = 4; block <= 8; block += 4) {
         isocast_volume *v = generate(ISOCAST_GEN_MARSCHNER_LOBB, 41, 41, 41);
-        assert_true(compare_volume(v, block, 1) > 0);
+        assert_true(compare_volume(v, block, 1, W, H) > 0);
         isocast_volume_release(v);
     }
 }
@@ -195,8 +284,7 @@ static void statistics_are_consistent(void **state)
     image *img = (image *)malloc(sizeof *img);
     (void)state;
     assert_ok(isocast_index_build(&x, v, NULL));
-    r = renderer_for(x);
-    assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_RENDER_MODE, ISOCAST_MODE_HYBRID));
+    r = renderer_for(x, ISOCAST_MODE_HYBRID, W, H);
     assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_HYBRID_K, 1));
     render(r, img, &s1);
     assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_HYBRID_K, 64));
@@ -227,7 +315,7 @@ static void thread_count_does_not_change_the_image(void **state)
     int mode, t, sched;
     (void)state;
     assert_ok(isocast_index_build(&x, v, NULL));
-    r = renderer_for(x);
+    r = renderer_for(x, ISOCAST_MODE_STANDARD, W, H);
     assert_ok(isocast_renderer_set_orbit(r, 45.0f, 22.5f, 1.0f));
     for (mode = ISOCAST_MODE_STANDARD; mode <= ISOCAST_MODE_HYBRID; mode++) {
         assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_RENDER_MODE, mode));
@@ -262,6 +350,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(every_generator_matches),
+        cmocka_unit_test(placement_and_odd_sizes_match),
         cmocka_unit_test(full_sweep_matches),
         cmocka_unit_test(statistics_are_consistent),
         cmocka_unit_test(thread_count_does_not_change_the_image),
