@@ -22,10 +22,14 @@ numpy is optional: without it the framebuffer comes back as ``bytes`` and
 volumes can be made with :meth:`Volume.from_buffer` (copied) or the loaders.
 """
 import atexit
+import contextlib
 import ctypes
 import itertools
+import mmap
 import operator
 import os
+import tempfile
+import threading
 import time
 import weakref
 from collections import namedtuple
@@ -47,9 +51,9 @@ __all__ = [
     "IsocastError", "Status", "ScalarType", "Endian", "Generator", "Param", "RenderMode",
     "Schedule", "Curve", "Projection", "NormalMethod", "Accuracy", "IntersectMethod",
     "Precision", "FrameEvent", "Channel", "LightType", "Stage", "Light", "IsoSurface",
-    "Volume", "Index", "Renderer", "FrameEventInfo", "VolumeInfo", "IndexInfo", "version",
-    "version_number", "status_name", "scalar_size", "channel_pixel_size", "channel_mask",
-    "stage_names",
+    "Volume", "Index", "Renderer", "FrameEventInfo", "VolumeInfo", "IndexInfo", "render",
+    "version", "version_number", "status_name", "scalar_size", "channel_pixel_size",
+    "channel_mask", "stage_names",
 ]
 
 
@@ -255,6 +259,10 @@ _PARAM_ENUMS = {
     Param.PRECISION: Precision,
 }
 _PARAM_KINDS = ("int", "float", "double", "vec3")
+# int parameters that are 0/1 switches: these also take True/False (any other
+# int parameter refuses a bool, which is almost always a mistake there).
+_BOOL_PARAMS = frozenset([Param.HYBRID_ADAPTIVE, Param.CLIP_BOX, Param.CLIP_CAP,
+                          Param.BACKGROUND_GRADIENT])
 
 # numpy layout of each channel: (dtype, components per pixel)
 _CHANNEL_LAYOUT = {
@@ -308,50 +316,95 @@ def stage_names(mask):
             for bit in range(mask.bit_length()) if mask >> bit & 1]
 
 
-def _i32(value, what):
-    v = operator.index(value)
+# ---- argument conversion ---------------------------------------------------------
+# Strict on purpose: float("1.5") and operator.index(True) would let a string
+# through as a number and a bool as a count; numpy scalars (np.float32(1),
+# np.int64(3)) are numbers and pass.  A bool is taken only where the C value is
+# a 0/1 switch (_BOOL_PARAMS, Light.cast_shadows).
+def _is_bool(value):
+    return isinstance(value, bool) or (_np is not None and isinstance(value, _np.bool_))
+
+
+def _int(value, what, allow_bool=False):
+    """An int from an integer (int, IntEnum, numpy integer); a bool only with
+    allow_bool; anything else (float, str, None): TypeError."""
+    if _is_bool(value):
+        if allow_bool:
+            return int(bool(value))
+        raise TypeError("%s must be an integer, not a bool" % what)
+    try:
+        return operator.index(value)
+    except TypeError:
+        raise TypeError("%s must be an integer, got %s" % (what, type(value).__name__)) from None
+
+
+def _real(value, what):
+    """A float from a real number (int, float, numpy scalar, anything with
+    __float__ or __index__); a str, bytes or bool: TypeError."""
+    if _is_bool(value) or isinstance(value, (str, bytes, bytearray)):
+        raise TypeError("%s must be a number, got %s" % (what, type(value).__name__))
+    t = type(value)
+    if hasattr(t, "__float__"):
+        return float(value)
+    if hasattr(t, "__index__"):
+        return float(operator.index(value))
+    raise TypeError("%s must be a number, got %s" % (what, type(value).__name__))
+
+
+def _i32(value, what, allow_bool=False):
+    v = _int(value, what, allow_bool)
     if not -2 ** 31 <= v < 2 ** 31:
         raise OverflowError("%s %d does not fit a C int" % (what, v))
     return v
 
 
 def _u32(value, what):
-    v = operator.index(value)
+    v = _int(value, what)
     if not 0 <= v < 2 ** 32:
         raise OverflowError("%s %d does not fit a uint32" % (what, v))
     return v
 
 
 def _u64(value, what):
-    v = operator.index(value)
+    v = _int(value, what)
     if not 0 <= v < 2 ** 64:
         raise OverflowError("%s %d does not fit a uint64" % (what, v))
     return v
 
 
-def _vec3(value, what="vector"):
-    x, y, z = (float(c) for c in value)
-    return _ffi.Vec3f(x, y, z)
-
-
 def _floats(value, n, what):
-    v = tuple(float(c) for c in value)
+    if isinstance(value, (str, bytes, bytearray)):
+        raise TypeError("%s must be %d numbers, got %s" % (what, n, type(value).__name__))
+    v = tuple(_real(c, what) for c in value)
     if len(v) != n:
         raise ValueError("%s needs %d values, got %d" % (what, n, len(v)))
     return v
 
 
+def _vec3(value, what="vector"):
+    return _ffi.Vec3f(*_floats(value, 3, what))
+
+
 def _dims3(dims):
     if dims is None:
         return (0, 0, 0)
-    try:
-        n = operator.index(dims)
-        return (_u32(n, "dims"),) * 3
-    except TypeError:
-        d = tuple(_u32(n, "dims") for n in dims)
-        if len(d) != 3:
-            raise ValueError("dims needs 3 values (x, y, z), got %d" % len(d))
-        return d
+    if _is_bool(dims) or hasattr(type(dims), "__index__"):
+        return (_u32(dims, "dims"),) * 3
+    if isinstance(dims, (str, bytes, bytearray)):
+        raise TypeError("dims must be an int or 3 ints, got %s" % type(dims).__name__)
+    d = tuple(_u32(n, "dims") for n in dims)
+    if len(d) != 3:
+        raise ValueError("dims needs 3 values (x, y, z), got %d" % len(d))
+    return d
+
+
+def _path(path, what="path"):
+    """A file system path as bytes for C; a NUL inside would silently cut it
+    short there, so it is refused like open() refuses it."""
+    b = os.fsencode(path)
+    if b"\0" in b:
+        raise ValueError("embedded null byte in %s %r" % (what, path))
+    return b
 
 
 def _to_python(struct, skip=("size", "reserved", "reserved32")):
@@ -408,7 +461,10 @@ class Light(object):
         object.__setattr__(self, "type", _enum(LightType, _i32(self.type, "light type")))
         object.__setattr__(self, "vector", _floats(self.vector, 3, "vector"))
         object.__setattr__(self, "color", _floats(self.color, 3, "color"))
-        object.__setattr__(self, "cast_shadows", bool(self.cast_shadows))
+        shadows = _int(self.cast_shadows, "cast_shadows", allow_bool=True)
+        if shadows not in (0, 1):
+            raise ValueError("cast_shadows must be True/False (or 0/1), got %d" % shadows)
+        object.__setattr__(self, "cast_shadows", bool(shadows))
 
     @classmethod
     def headlight(cls, color=(1.0, 1.0, 1.0), cast_shadows=False):
@@ -442,9 +498,9 @@ class IsoSurface(object):
     opacity: float = 1.0
 
     def __post_init__(self):
-        object.__setattr__(self, "value", float(self.value))
+        object.__setattr__(self, "value", _real(self.value, "value"))
         object.__setattr__(self, "color", _floats(self.color, 3, "color"))
-        object.__setattr__(self, "opacity", float(self.opacity))
+        object.__setattr__(self, "opacity", _real(self.opacity, "opacity"))
 
     def _to_c(self, out):
         out.value = self.value
@@ -471,48 +527,80 @@ def _scene_array(items, cls, ctype, what):
 # ---- handles -------------------------------------------------------------------
 _live = weakref.WeakSet()           # every open handle, for the exit handler
 _keys = itertools.count(1)          # user_data keys for the C callbacks
-_borrowed = {}                      # key -> array a volume reads in place
+_borrowed = {}                      # key -> _Loan of an array a volume reads in place
 _frames = {}                        # key -> _Frame, from render() to its DONE event
+
+
+class _Core(object):
+    """What a handle's finalizer gets (never the Python object itself): the C
+    pointer, the lock that orders "retain for a call" against close, and a
+    renderer's last frame id."""
+    __slots__ = ("ptr", "lock", "frame_id")
+
+    def __init__(self, ptr):
+        self.ptr = ptr
+        self.lock = threading.Lock()
+        self.frame_id = 0
+
+    def take(self):
+        """The pointer, once: later calls (and _held) see None."""
+        with self.lock:
+            ptr, self.ptr = self.ptr, None
+        return ptr
 
 
 class _Handle(object):
     """One owned reference to a C object."""
     _exit_order = 2
     _ptr_type = None
+    _loans = ()                     # numpy arrays this object's volume reads in place
 
     def __init__(self, ptr):
         if not isinstance(ptr, self._ptr_type) or not ptr:
             raise TypeError("%s objects come from its constructors or classmethods"
                             % type(self).__name__)
-        self._p = ptr
-        self._core = self._core_for(ptr)     # all the finalizer gets: never self
+        self._core = _Core(ptr)              # all the finalizer gets: never self
         self._finalizer = weakref.finalize(self, type(self)._free, self._core)
         _live.add(self)
 
-    @staticmethod
-    def _core_for(ptr):
-        return ptr
-
     def _ptr(self):
-        p = self._p
+        p = self._core.ptr
         if p is None:
             raise ValueError("this %s is closed" % type(self).__name__)
         return p
 
+    @contextlib.contextmanager
+    def _held(self):
+        """The pointer with a reference of its own for the duration of a call,
+        so that close() from another thread or from a frame callback cannot
+        free the C object under a call that is still using it."""
+        core = self._core
+        with core.lock:                      # close() cannot take the pointer meanwhile
+            p = core.ptr
+            if p is None:
+                raise ValueError("this %s is closed" % type(self).__name__)
+            self._retain_fn(p)
+        try:
+            yield p
+        finally:
+            self._release_fn(p)
+
     @property
     def closed(self):
-        return self._p is None
+        return self._core.ptr is None
 
     def close(self):
         """Drops this object's reference; a second call does nothing."""
-        self._p = None
+        self._loans = ()
         self._finalizer()
 
     def retain(self):
         """Another Python object owning a new reference to the same C object
         (``*_retain``); each one is closed on its own."""
         obj = type(self).__new__(type(self))
-        _Handle.__init__(obj, self._retain_fn(self._ptr()))
+        with self._held() as p:
+            _Handle.__init__(obj, self._retain_fn(p))
+        obj._loans = self._loans
         return obj
 
     def __enter__(self):
@@ -564,6 +652,50 @@ def _release_trampoline(user_data, data):
 _RELEASE = _ffi.RELEASE_FN(_release_trampoline)    # lives as long as the module
 
 
+class _Loan(object):
+    """A numpy array lent to a volume, with the memory it had when lent.
+
+    numpy cannot stop ``a.resize(..., refcheck=False)`` from moving the data
+    of an array that is lent, nor ``mmap.close()`` from unmapping a memmap's
+    file; the library would then read freed memory.  :meth:`check` catches
+    both before the library reads the samples again (a new index, a frame,
+    a sample read); what happens while a frame is in flight cannot be caught.
+    """
+    __slots__ = ("array", "address", "nbytes", "maps")
+
+    def __init__(self, array):
+        self.array = array
+        self.address = array.__array_interface__["data"][0]
+        self.nbytes = array.nbytes
+        maps, base = [], array
+        while base is not None:                  # the mmap a (memmap) view rests on
+            if isinstance(base, mmap.mmap):
+                maps.append(base)
+                break
+            m = getattr(base, "_mmap", None)     # numpy.memmap keeps its mmap here
+            if isinstance(m, mmap.mmap):
+                maps.append(m)
+                break
+            base = getattr(base, "base", None)
+        self.maps = tuple(maps)
+
+    def check(self):
+        a = self.array
+        if a.__array_interface__["data"][0] != self.address or a.nbytes != self.nbytes:
+            raise ValueError("the numpy array lent to this volume was resized or reallocated "
+                             "(ndarray.resize with refcheck=False?) after Volume.from_array: "
+                             "the volume's samples are gone")
+        for m in self.maps:
+            if m.closed:
+                raise ValueError("the memory map of the numpy array lent to this volume was "
+                                 "closed after Volume.from_array: the volume's samples are gone")
+
+
+def _check_loans(loans):
+    for loan in loans:
+        loan.check()
+
+
 class Volume(_Handle):
     """A 3D scalar volume (isocast_volume): immutable, usable from any thread.
 
@@ -572,11 +704,14 @@ class Volume(_Handle):
     """
     _ptr_type = _ffi.VolumeP
     _retain_fn = staticmethod(lib.isocast_volume_retain)
+    _release_fn = staticmethod(lib.isocast_volume_release)
     _exit_order = 2
 
     @staticmethod
-    def _free(ptr):
-        lib.isocast_volume_release(ptr)
+    def _free(core):
+        ptr = core.take()
+        if ptr:
+            lib.isocast_volume_release(ptr)
 
     @classmethod
     def from_array(cls, array, spacing=None, origin=None, copy=None):
@@ -586,7 +721,12 @@ class Volume(_Handle):
         array of uint8, uint16, int16, float32 or float64 is lent to the library
         (``info().borrowed == 1``), which reads it in place; the volume keeps the
         array alive until the library releases it.  Do not modify the array while
-        the volume (or an index or renderer made from it) exists.
+        the volume (or an index or renderer made from it) exists.  Moving or
+        freeing its memory behind numpy's back -- ``a.resize(..., refcheck=False)``,
+        closing the ``mmap`` of a ``numpy.memmap`` -- is refused with
+        ``ValueError`` at the next index build, frame or sample read; while a
+        frame is in flight it is undefined behaviour.  Pass ``copy=True`` when
+        the array may change.
 
         Otherwise the samples are copied into the library's own layout
         (``borrowed == 0``): non-contiguous or non-native arrays as they are,
@@ -619,10 +759,11 @@ class Volume(_Handle):
             desc.spacing = _vec3(spacing)
         if origin is not None:
             desc.origin = _vec3(origin)
-        key = None
+        key = loan = None
         if borrow:
             key = next(_keys)
-            _borrowed[key] = a        # dropped by _release_trampoline
+            loan = _Loan(a)
+            _borrowed[key] = loan     # dropped by _release_trampoline
             desc.release_fn = _RELEASE
             desc.release_user_data = key
         out = _ffi.VolumeP()
@@ -632,7 +773,10 @@ class Volume(_Handle):
             if key is not None:       # on failure release_fn is never called
                 _borrowed.pop(key, None)
             raise
-        return cls(out)
+        vol = cls(out)
+        if loan is not None:
+            vol._loans = (loan,)
+        return vol
 
     @classmethod
     def from_buffer(cls, data, dims, scalar_type, spacing=None, origin=None):
@@ -672,7 +816,7 @@ class Volume(_Handle):
         desc.type = _i32(scalar_type or 0, "scalar type")
         desc.seed = _u64(seed, "seed")
         if params is not None:
-            p = [float(x) for x in params]
+            p = [_real(x, "generator param") for x in params]
             if len(p) > 4:
                 raise ValueError("at most 4 generator params")
             desc.params[:len(p)] = p
@@ -686,7 +830,7 @@ class Volume(_Handle):
                  spacing=None, origin=None):
         """A headerless file of samples, x fastest."""
         desc = _ffi.RawDesc()
-        desc.path = os.fsencode(path)
+        desc.path = _path(path)
         desc.dims[:] = _dims3(dims)
         desc.type = _i32(scalar_type, "scalar type")
         desc.endian = _i32(endian, "endian")
@@ -703,13 +847,14 @@ class Volume(_Handle):
     def load_nrrd(cls, path):
         """A .nrrd file or a .nhdr header with its data file."""
         out = _ffi.VolumeP()
-        lib.isocast_volume_load_nrrd(byref(out), os.fsencode(path))
+        lib.isocast_volume_load_nrrd(byref(out), _path(path))
         return cls(out)
 
     def info(self):
         """:class:`VolumeInfo` (dims are (x, y, z))."""
         s = _ffi.VolumeInfo()
-        lib.isocast_volume_get_info(self._ptr(), byref(s))
+        with self._held() as p:
+            lib.isocast_volume_get_info(p, byref(s))
         d = _to_python(s)
         d["type"] = _enum(ScalarType, d["type"])
         return VolumeInfo(**d)
@@ -717,8 +862,10 @@ class Volume(_Handle):
     def value(self, x, y, z):
         """Sample (x, y, z) as a float."""
         out = ctypes.c_double()
-        lib.isocast_volume_get_value(self._ptr(), _u32(x, "x"), _u32(y, "y"), _u32(z, "z"),
-                                     byref(out))
+        x, y, z = _u32(x, "x"), _u32(y, "y"), _u32(z, "z")
+        _check_loans(self._loans)
+        with self._held() as p:
+            lib.isocast_volume_get_value(p, x, y, z, byref(out))
         return out.value
 
 
@@ -727,6 +874,7 @@ class Index(_Handle):
     isovalue.  ``block_size`` 4 or 8 (None: 4), ``num_threads`` None: all CPUs."""
     _ptr_type = _ffi.IndexP
     _retain_fn = staticmethod(lib.isocast_index_retain)
+    _release_fn = staticmethod(lib.isocast_index_release)
     _exit_order = 1
 
     def __init__(self, volume, block_size=None, num_threads=None):
@@ -737,8 +885,11 @@ class Index(_Handle):
             desc = _ffi.IndexDesc(block_size=_u32(block_size or 0, "block_size"),
                                   num_threads=_u32(num_threads or 0, "num_threads"))
         out = _ffi.IndexP()
-        lib.isocast_index_build(byref(out), volume._ptr(), byref(desc) if desc else None)
+        _check_loans(volume._loans)
+        with volume._held() as vp:
+            lib.isocast_index_build(byref(out), vp, byref(desc) if desc else None)
         _Handle.__init__(self, out)
+        self._loans = volume._loans
 
     @classmethod
     def build(cls, volume, block_size=None, num_threads=None):
@@ -746,13 +897,16 @@ class Index(_Handle):
         return cls(volume, block_size, num_threads)
 
     @staticmethod
-    def _free(ptr):
-        lib.isocast_index_release(ptr)
+    def _free(core):
+        ptr = core.take()
+        if ptr:
+            lib.isocast_index_release(ptr)
 
     def info(self):
         """:class:`IndexInfo`."""
         s = _ffi.IndexInfo()
-        lib.isocast_index_get_info(self._ptr(), byref(s))
+        with self._held() as p:
+            lib.isocast_index_get_info(p, byref(s))
         return IndexInfo(**_to_python(s))
 
 
@@ -851,24 +1005,22 @@ def _frame_trampoline(info_p, key):
 _FRAME_FN = _ffi.FRAME_FN(_frame_trampoline)       # lives as long as the module
 
 
-class _RendererCore(object):
-    """What the finalizer needs (not the Renderer itself)."""
-    __slots__ = ("ptr", "frame_id")
-
-    def __init__(self, ptr):
-        self.ptr = ptr
-        self.frame_id = 0
+#: The slice isocast_renderer_wait blocks for at a time inside render()/wait():
+#: between slices the interpreter runs signal handlers, so Ctrl-C lands within
+#: about this long (plus the library's cancel latency).
+_WAIT_SLICE_MS = 20
 
 
 def _wait_polling(ptr, frame_id, timeout):
-    """isocast_renderer_wait in slices of at most 100 ms, so that signal
-    handlers (Ctrl-C) run while a frame renders."""
-    deadline = None if timeout is None else time.monotonic() + max(0.0, float(timeout))
+    """isocast_renderer_wait in slices of at most _WAIT_SLICE_MS, so that
+    signal handlers (Ctrl-C) run while a frame renders.  The caller holds a
+    reference to ``ptr`` of its own for the whole wait."""
+    deadline = None if timeout is None else time.monotonic() + max(0.0, timeout)
     while True:
         if deadline is None:
-            ms = 100
+            ms = _WAIT_SLICE_MS
         else:
-            ms = int(min(100.0, max(0.0, (deadline - time.monotonic()) * 1000.0)))
+            ms = int(min(_WAIT_SLICE_MS, max(0.0, (deadline - time.monotonic()) * 1000.0)))
         try:
             lib.isocast_renderer_wait(ptr, frame_id, ms)
             return
@@ -877,35 +1029,50 @@ def _wait_polling(ptr, frame_id, timeout):
                 raise
 
 
+def _cancel_and_wait(ptr, frame_id):
+    """After an interrupt: cancel the frame and wait for it to end, in slices.
+    A second interrupt meanwhile propagates at once; the frame then ends on its
+    own (it holds its own reference to the renderer)."""
+    try:
+        lib.isocast_renderer_cancel(ptr, frame_id)
+        _wait_polling(ptr, frame_id, None)
+    except IsocastError:                            # CANCELLED, or the frame's own failure
+        pass
+
+
 class Renderer(_Handle):
     """Renders an index (isocast_renderer).  Parameters are typed and staged
     (:meth:`set`, :meth:`get`); a frame snapshots them.  One frame at a time.
 
     Methods may be called from any thread.  Closing a renderer cancels the
-    frame in flight, if any, and waits for it.
+    frame in flight, if any, and waits for it (unless closed from that frame's
+    own callback, which cannot wait); a :meth:`render` or :meth:`wait` that is
+    blocked on the frame meanwhile keeps the C renderer alive until it returns
+    and then raises ``IsocastError`` (``CANCELLED``) -- or returns normally if
+    the frame had already finished.  In Jupyter a renderer shows its last
+    finished frame (:meth:`_repr_png_`).
     """
     _ptr_type = _ffi.RendererP
     _retain_fn = staticmethod(lib.isocast_renderer_retain)
+    _release_fn = staticmethod(lib.isocast_renderer_release)
     _exit_order = 0
 
     def __init__(self, index):
         if not isinstance(index, Index):
             raise TypeError("Renderer needs an Index, got %r" % (index,))
         out = _ffi.RendererP()
-        lib.isocast_renderer_create(byref(out), index._ptr())
+        with index._held() as ip:
+            lib.isocast_renderer_create(byref(out), ip)
         _Handle.__init__(self, out)
+        self._loans = index._loans
 
     def _init_state(self):
         if not hasattr(self, "_pending"):
             self._pending = {}          # frame_id -> _Frame, until waited for
 
     @staticmethod
-    def _core_for(ptr):
-        return _RendererCore(ptr)
-
-    @staticmethod
     def _free(core):
-        ptr, core.ptr = core.ptr, None
+        ptr = core.take()
         if not ptr:
             return
         if core.frame_id:
@@ -925,59 +1092,75 @@ class Renderer(_Handle):
     def set(self, param, value, type=None):
         """Sets a parameter with the C setter of its type ("int", "float",
         "double" or "vec3"; ``type`` overrides the table, which a parameter
-        unknown to this module needs unless the value's type says it)."""
-        ptr = self._ptr()
+        unknown to this module needs unless the value's type says it).
+
+        Values are checked for their kind: an int parameter takes an integer
+        (int, IntEnum, numpy integer) and refuses a float, str or bool -- except
+        the 0/1 switches HYBRID_ADAPTIVE, CLIP_BOX, CLIP_CAP and
+        BACKGROUND_GRADIENT, which also take True/False; a float parameter takes
+        any real number (int, float, numpy scalar) and refuses a str or bool;
+        a vec3 takes 3 such numbers.  Otherwise ``TypeError``."""
         kind = type or _PARAM_TYPES.get(param)
         if kind is None:
-            if isinstance(value, int):
+            if _is_bool(value) or hasattr(value.__class__, "__index__"):
                 kind = "int"
-            elif isinstance(value, float):
+            elif isinstance(value, float) or (_np is not None and isinstance(value, _np.floating)):
                 kind = "double"
             else:
                 kind = "vec3"
-        p = _i32(param, "param")
-        if kind == "int":
-            lib.isocast_renderer_set_int(ptr, p, _i32(value, "value"))
-        elif kind == "float":
-            lib.isocast_renderer_set_float(ptr, p, float(value))
-        elif kind == "double":
-            lib.isocast_renderer_set_double(ptr, p, float(value))
-        elif kind == "vec3":
-            lib.isocast_renderer_set_vec3(ptr, p, _vec3(value))
-        else:
+        if kind not in _PARAM_KINDS:
             raise ValueError("type must be one of %s" % (_PARAM_KINDS,))
+        p = _i32(param, "param")
+        what = "value of %s" % (getattr(param, "name", param),)
+        if kind == "int":
+            v = _i32(value, what, allow_bool=param in _BOOL_PARAMS)
+        elif kind == "vec3":
+            v = _vec3(value, what)
+        else:
+            v = _real(value, what)
+        with self._held() as ptr:
+            if kind == "int":
+                lib.isocast_renderer_set_int(ptr, p, v)
+            elif kind == "float":
+                lib.isocast_renderer_set_float(ptr, p, v)
+            elif kind == "double":
+                lib.isocast_renderer_set_double(ptr, p, v)
+            else:
+                lib.isocast_renderer_set_vec3(ptr, p, v)
 
     def get(self, param, type=None):
-        """A parameter's staged value: int (an enum member where one applies),
-        float, or a tuple of 3 floats."""
-        ptr = self._ptr()
+        """A parameter's staged value: int (an enum member where one applies;
+        a 0/1 switch stays an int), float, or a tuple of 3 floats."""
         kind = type or _PARAM_TYPES.get(param)
         if kind is None:
             raise ValueError("parameter %r is unknown to this module: pass type=" % (param,))
+        if kind not in _PARAM_KINDS:
+            raise ValueError("type must be one of %s" % (_PARAM_KINDS,))
         p = _i32(param, "param")
-        if kind == "int":
-            out = ctypes.c_int32()
-            lib.isocast_renderer_get_int(ptr, p, byref(out))
-            cls = _PARAM_ENUMS.get(param)
-            return _enum(cls, out.value) if cls else out.value
-        if kind == "float":
-            out = ctypes.c_float()
-            lib.isocast_renderer_get_float(ptr, p, byref(out))
-            return out.value
-        if kind == "double":
-            out = ctypes.c_double()
-            lib.isocast_renderer_get_double(ptr, p, byref(out))
-            return out.value
-        if kind == "vec3":
+        with self._held() as ptr:
+            if kind == "int":
+                out = ctypes.c_int32()
+                lib.isocast_renderer_get_int(ptr, p, byref(out))
+                cls = _PARAM_ENUMS.get(param)
+                return _enum(cls, out.value) if cls else out.value
+            if kind == "float":
+                out = ctypes.c_float()
+                lib.isocast_renderer_get_float(ptr, p, byref(out))
+                return out.value
+            if kind == "double":
+                out = ctypes.c_double()
+                lib.isocast_renderer_get_double(ptr, p, byref(out))
+                return out.value
             out = _ffi.Vec3f()
             lib.isocast_renderer_get_vec3(ptr, p, byref(out))
             return (out.x, out.y, out.z)
-        raise ValueError("type must be one of %s" % (_PARAM_KINDS,))
 
     def set_orbit(self, phi_deg, theta_deg, zoom=1.0):
         """The paper's views: eye on a sphere at zenith phi, azimuth theta
         (degrees, z up); zoom 1 frames the volume, 4 is the Close view."""
-        lib.isocast_renderer_set_orbit(self._ptr(), float(phi_deg), float(theta_deg), float(zoom))
+        args = (_real(phi_deg, "phi"), _real(theta_deg, "theta"), _real(zoom, "zoom"))
+        with self._held() as ptr:
+            lib.isocast_renderer_set_orbit(ptr, *args)
 
     # -- scene
     def set_lights(self, lights=()):
@@ -985,8 +1168,8 @@ class Renderer(_Handle):
         restores the single headlight without shadows.  Staged like the
         parameters.  More than 8, a bad type, vector or colour: IsocastError."""
         arr, n = _scene_array(lights, Light, _ffi.Light, "light")
-        lib.isocast_renderer_set_lights(self._ptr(), arr if n else None, n,
-                                        ctypes.sizeof(_ffi.Light))
+        with self._held() as ptr:
+            lib.isocast_renderer_set_lights(ptr, arr if n else None, n, ctypes.sizeof(_ffi.Light))
 
     def set_isosurfaces(self, surfaces=()):
         """Draws 1..8 :class:`IsoSurface` objects together (the first crossing
@@ -994,8 +1177,9 @@ class Renderer(_Handle):
         to ``Param.ISOVALUE`` alone.  More than 8, a non-finite value, a colour
         outside 0..1 or an opacity outside (0, 1]: IsocastError."""
         arr, n = _scene_array(surfaces, IsoSurface, _ffi.IsoSurface, "isosurface")
-        lib.isocast_renderer_set_isosurfaces(self._ptr(), arr if n else None, n,
-                                             ctypes.sizeof(_ffi.IsoSurface))
+        with self._held() as ptr:
+            lib.isocast_renderer_set_isosurfaces(ptr, arr if n else None, n,
+                                                 ctypes.sizeof(_ffi.IsoSurface))
 
     def set_clip_planes(self, planes=()):
         """0..6 world clip planes, each 4 numbers (nx, ny, nz, d): points with
@@ -1006,7 +1190,8 @@ class Renderer(_Handle):
             flat.extend(_floats(plane, 4, "clip plane %d" % i))
         n = _u32(len(flat) // 4, "count")
         arr = (ctypes.c_float * max(1, len(flat)))(*flat)
-        lib.isocast_renderer_set_clip_planes(self._ptr(), arr if n else None, n)
+        with self._held() as ptr:
+            lib.isocast_renderer_set_clip_planes(ptr, arr if n else None, n)
 
     def plan(self):
         """What a frame with the staged settings will run (isocast_frame_plan),
@@ -1016,7 +1201,8 @@ class Renderer(_Handle):
         ``num_lights``, ``num_shadow_lights``, ``ao_samples``,
         ``num_clip_planes``, ``max_layers``, ``secondary_rays_per_hit``."""
         s = _ffi.FramePlan()
-        lib.isocast_renderer_get_plan(self._ptr(), byref(s))
+        with self._held() as ptr:
+            lib.isocast_renderer_get_plan(ptr, byref(s))
         d = _to_python(s)
         mask = d.pop("stages")
         out = {"stages": stage_names(mask), "stage_mask": mask}
@@ -1024,16 +1210,10 @@ class Renderer(_Handle):
         return out
 
     # -- frames
-    def render_async(self, callback=None):
-        """Starts a frame and returns its id at once; finish it with :meth:`wait`.
-
-        ``callback(info)`` (a :class:`FrameEventInfo`) runs on a library thread
-        for each PROGRESS event and the final DONE event; returning True
-        cancels the frame.  An exception raised in it cancels the frame and is
-        re-raised by :meth:`wait`.  It must not call :meth:`wait`.
-        """
-        ptr = self._ptr()
+    def _start(self, ptr, callback):
+        """isocast_renderer_render on ``ptr`` (held by the caller); the frame id."""
         self._init_state()
+        _check_loans(self._loans)
         fid = ctypes.c_uint64()
         if callback is None:
             lib.isocast_renderer_render(ptr, _ffi.NULL_FRAME_FN, None, byref(fid))
@@ -1055,16 +1235,10 @@ class Renderer(_Handle):
         self._core.frame_id = fid.value
         return fid.value
 
-    def wait(self, frame_id=None, timeout=None):
-        """Blocks until the frame (default: the last one started) is done.
-
-        Raises the exception its callback raised, if any; else IsocastError
-        for a failed or cancelled frame (CANCELLED), or TIMEOUT after
-        ``timeout`` seconds (the frame then goes on; wait again).
-        """
-        ptr = self._ptr()
+    def _finish(self, ptr, fid, timeout):
+        """Waits for frame ``fid`` on ``ptr`` (held by the caller) and raises
+        what its callback raised, or the frame's failure."""
         self._init_state()
-        fid = self.frame_id if frame_id is None else _u64(frame_id, "frame_id")
         try:
             _wait_polling(ptr, fid, timeout)
             failure = None
@@ -1081,31 +1255,58 @@ class Renderer(_Handle):
         if failure is not None:
             raise failure
 
+    def render_async(self, callback=None):
+        """Starts a frame and returns its id at once; finish it with :meth:`wait`.
+
+        ``callback(info)`` (a :class:`FrameEventInfo`) runs on a library thread
+        for each PROGRESS event and the final DONE event; returning True
+        cancels the frame.  An exception raised in it cancels the frame and is
+        re-raised by :meth:`wait`.  It must not call :meth:`wait`.
+        """
+        with self._held() as ptr:
+            return self._start(ptr, callback)
+
+    def wait(self, frame_id=None, timeout=None):
+        """Blocks until the frame (default: the last one started) is done.
+
+        Raises the exception its callback raised, if any; else IsocastError
+        for a failed or cancelled frame (CANCELLED), or TIMEOUT after
+        ``timeout`` seconds (the frame then goes on; wait again).
+        """
+        fid = self.frame_id if frame_id is None else _u64(frame_id, "frame_id")
+        if timeout is not None:
+            timeout = _real(timeout, "timeout")
+        with self._held() as ptr:
+            self._finish(ptr, fid, timeout)
+
     def cancel(self, frame_id=None):
         """Requests cancellation of the frame (default: the last one started);
         a frame no longer in flight is not an error."""
         fid = self.frame_id if frame_id is None else _u64(frame_id, "frame_id")
-        lib.isocast_renderer_cancel(self._ptr(), fid)
+        with self._held() as ptr:
+            lib.isocast_renderer_cancel(ptr, fid)
 
     def render(self, callback=None):
         """Renders one frame and blocks until it is done (see
         :meth:`render_async` for ``callback``); returns the frame id.
-        Interrupted (Ctrl-C), it cancels the frame and waits for it first."""
-        fid = self.render_async(callback)
-        try:
-            self.wait(fid)
-        except Exception:
-            raise
-        except BaseException:                        # KeyboardInterrupt and the like
-            ptr = self._p
-            if ptr:
+
+        Interrupted (Ctrl-C: KeyboardInterrupt, or any other BaseException
+        raised while it waits), it cancels the frame and waits for it to end
+        before re-raising; a second interrupt during that wait propagates at
+        once.  Closed meanwhile (from the callback or another thread), it
+        raises IsocastError CANCELLED once the frame has ended."""
+        with self._held() as ptr:
+            fid = self._start(ptr, callback)
+            try:
+                self._finish(ptr, fid, None)
+            except Exception:
+                raise
+            except BaseException:                    # KeyboardInterrupt and the like
                 try:
-                    lib.isocast_renderer_cancel(ptr, fid)
-                    lib.isocast_renderer_wait(ptr, fid, -1)
-                except IsocastError:
-                    pass
-                self._pending.pop(fid, None)
-            raise
+                    _cancel_and_wait(ptr, fid)
+                finally:
+                    self._pending.pop(fid, None)
+                raise
         return fid
 
     # -- output
@@ -1116,28 +1317,28 @@ class Renderer(_Handle):
         thread finishes a frame between that and the copy (the copy then
         fails for a larger frame, or holds the wrong one), the frame id moves
         and the read is done again, so the result never mixes two frames."""
-        ptr = self._ptr()
         ch = _i32(channel, "channel")
-        px = lib.isocast_channel_pixel_size(ch)
-        if px == 0:                                  # let the library report the unknown channel
-            lib.isocast_renderer_read_channel(ptr, ch, ctypes.byref(ctypes.c_char()), 1)
-        s = _ffi.FrameStats()
-        lib.isocast_renderer_get_stats(ptr, byref(s))
-        while True:
-            frame = s.frame_id
-            buf, nbytes, result = alloc(s.width, s.height, px)
-            try:
-                lib.isocast_renderer_read_channel(ptr, ch, buf, nbytes)
-            except IsocastError as e:
-                if e.code != Status.INVALID_ARGUMENT:
-                    raise
+        with self._held() as ptr:
+            px = lib.isocast_channel_pixel_size(ch)
+            if px == 0:                              # let the library report the unknown channel
+                lib.isocast_renderer_read_channel(ptr, ch, ctypes.byref(ctypes.c_char()), 1)
+            s = _ffi.FrameStats()
+            lib.isocast_renderer_get_stats(ptr, byref(s))
+            while True:
+                frame = s.frame_id
+                buf, nbytes, result = alloc(s.width, s.height, px)
+                try:
+                    lib.isocast_renderer_read_channel(ptr, ch, buf, nbytes)
+                except IsocastError as e:
+                    if e.code != Status.INVALID_ARGUMENT:
+                        raise
+                    lib.isocast_renderer_get_stats(ptr, byref(s))
+                    if s.frame_id == frame:
+                        raise
+                    continue
                 lib.isocast_renderer_get_stats(ptr, byref(s))
                 if s.frame_id == frame:
-                    raise
-                continue
-            lib.isocast_renderer_get_stats(ptr, byref(s))
-            if s.frame_id == frame:
-                return result
+                    return result
 
     def read_bytes(self, channel):
         """The last finished frame's channel as bytes, row 0 at the top, tightly packed."""
@@ -1162,24 +1363,144 @@ class Renderer(_Handle):
         return self._read_channel(channel, alloc)
 
     def write_png(self, path):
-        """The colour channel as an 8-bit RGBA PNG."""
-        lib.isocast_renderer_write_png(self._ptr(), os.fsencode(path))
+        """The colour channel as an 8-bit RGBA PNG (a path with a NUL: ValueError)."""
+        b = _path(path)
+        with self._held() as ptr:
+            lib.isocast_renderer_write_png(ptr, b)
 
     def write_depth_png(self, path):
         """The depth channel as a 16-bit grey PNG (near bright, no hit 0)."""
-        lib.isocast_renderer_write_depth_png(self._ptr(), os.fsencode(path))
+        b = _path(path)
+        with self._held() as ptr:
+            lib.isocast_renderer_write_depth_png(ptr, b)
+
+    def _repr_png_(self):
+        """The last finished frame as PNG bytes, for Jupyter/IPython's rich
+        display (the same file :meth:`write_png` writes); None while there is
+        none to show (closed, no finished frame yet, a frame in flight), so
+        that the text repr is shown instead."""
+        if self.closed:
+            return None
+        fd, path = tempfile.mkstemp(prefix="isocast-", suffix=".png")
+        os.close(fd)
+        try:
+            try:
+                self.write_png(path)
+            except IsocastError as e:
+                if e.code == Status.INVALID_OPERATION:
+                    return None
+                raise
+            except ValueError:                       # closed meanwhile
+                return None
+            with open(path, "rb") as f:
+                return f.read()
+        finally:
+            os.unlink(path)
 
     def stats(self):
         """Statistics of the last finished frame (isocast_frame_stats) as a dict."""
         s = _ffi.FrameStats()
-        lib.isocast_renderer_get_stats(self._ptr(), byref(s))
+        with self._held() as ptr:
+            lib.isocast_renderer_get_stats(ptr, byref(s))
         return _stats_dict(s)
 
     def thread_stats(self, thread):
         """Statistics of one thread (0 .. stats()['num_threads'] - 1) as a dict."""
         s = _ffi.ThreadStats()
-        lib.isocast_renderer_get_thread_stats(self._ptr(), _u32(thread, "thread"), byref(s))
+        t = _u32(thread, "thread")
+        with self._held() as ptr:
+            lib.isocast_renderer_get_thread_stats(ptr, t, byref(s))
         return _to_python(s)
+
+
+# ---- one call: array in, image out ------------------------------------------------
+_VIEW_KEYS = {"eye": Param.CAMERA_EYE, "target": Param.CAMERA_TARGET, "up": Param.CAMERA_UP,
+              "fovy": Param.CAMERA_FOVY}
+
+
+def _size2(size):
+    """(width, height) from an int (a square) or a pair."""
+    if _is_bool(size) or hasattr(size.__class__, "__index__"):
+        n = _int(size, "size")
+        return n, n
+    w, h = size
+    return _int(w, "width"), _int(h, "height")
+
+
+def _apply_view(r, view):
+    if view is None:
+        return                                       # the library's orbit (60, 30, 1)
+    if isinstance(view, dict):
+        unknown = sorted(set(view) - set(_VIEW_KEYS))
+        if unknown:
+            raise ValueError("unknown view keys %s (use %s)" % (unknown, sorted(_VIEW_KEYS)))
+        for key in ("target", "up", "eye", "fovy"):
+            if key in view:
+                r.set(_VIEW_KEYS[key], view[key])
+        return
+    if isinstance(view, (str, bytes)):
+        raise TypeError("view must be None, (phi, theta[, zoom]) or a dict, got %r" % (view,))
+    try:
+        v = tuple(view)
+    except TypeError:
+        raise TypeError("view must be None, (phi, theta[, zoom]) or a dict, got %r"
+                        % (view,)) from None
+    if len(v) not in (2, 3):
+        raise ValueError("an orbit view is (phi, theta) or (phi, theta, zoom), got %d values"
+                         % len(v))
+    r.set_orbit(*v)
+
+
+def render(volume, isovalue=None, spacing=None, view=None, size=512, origin=None, params=None):
+    """Renders one frame of an isosurface in one call and returns its colour
+    as a numpy array shaped (height, width, 4), dtype uint8 (RGBA, row 0 at
+    the top; background pixels have alpha 0).
+
+    ``volume`` is a 3D numpy array shaped (nz, ny, nx) -- x varies fastest --
+    or an :class:`isocast.Volume`.  An array is read in place when its layout
+    allows (see :meth:`Volume.from_array`) and copied otherwise; either way the
+    library has let go of it when this returns, and it is never written.
+    ``isovalue`` None takes the library's default (the volume's suggested
+    isovalue, else the middle of its value range).  ``spacing`` and ``origin``
+    are (x, y, z) of an array's samples (not with a Volume, which has its own).
+
+    ``view`` is where the camera is:
+
+    * None: the library's default, the orbit (60, 30, 1);
+    * ``(phi, theta)`` or ``(phi, theta, zoom)``: an orbit around the volume's
+      centre (:meth:`Renderer.set_orbit`): zenith angle phi and azimuth theta
+      in degrees (z up), zoom 1 frames the whole volume, larger is closer;
+    * a dict with any of ``"eye"``, ``"target"``, ``"up"`` (world (x, y, z))
+      and ``"fovy"`` (degrees): set as the CAMERA_* parameters over the
+      default orbit's values.
+
+    ``size`` is an int (a square image) or (width, height).  ``params`` maps
+    more :class:`Param` values to set last (e.g. ``{Param.NUM_THREADS: 2}``).
+    Needs numpy.  Ctrl-C cancels the frame.  Failures raise IsocastError
+    (e.g. an isovalue no sample reaches gives an empty image, not an error).
+    """
+    _numpy()
+    width, height = _size2(size)
+    if isinstance(volume, Volume):
+        if spacing is not None or origin is not None:
+            raise ValueError("a Volume has its own spacing and origin: pass them to "
+                             "Volume.from_array instead")
+        vol = volume.retain()
+    else:
+        vol = Volume.from_array(volume, spacing=spacing, origin=origin)
+    try:
+        with Index(vol) as index, Renderer(index) as r:
+            r.set(Param.IMAGE_WIDTH, width)
+            r.set(Param.IMAGE_HEIGHT, height)
+            if isovalue is not None:
+                r.set(Param.ISOVALUE, isovalue)
+            _apply_view(r, view)
+            for param, value in (params or {}).items():
+                r.set(param, value)
+            r.render()
+            return r.read(Channel.COLOR)
+    finally:
+        vol.close()
 
 
 # ---- interpreter exit ------------------------------------------------------------
