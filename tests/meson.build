@@ -84,6 +84,33 @@ if isocast_py.found() and run_command(isocast_py, '-c', 'import pytest',
        suite: 'bindings', timeout: 120)
 endif
 
+# ---- Python packaging (suite 'bindings'): `pip install ./bindings/python` into a
+# fresh venv builds and bundles its own libisocast; `import isocast` then renders
+# with ISOCAST_LIBRARY unset.  Needs venv + pip and the package index (meson-python,
+# meson, ninja): without them it reports SKIP.  About a minute on 2 cores.
+if isocast_py.found()
+  test('python-pip-install', isocast_py,
+       args: [meson.project_source_root() / 'bindings/python/tests/pip_install_check.py',
+              meson.project_source_root() / 'bindings/python',
+              meson.current_build_dir() / 'pip-install'],
+       env: {'PYTHONDONTWRITEBYTECODE': '1'},
+       suite: 'bindings', timeout: 420)
+endif
+
+# ---- Python under AddressSanitizer (suite 'asan', sanitized builds with gcc only):
+# the close-in-callback reproducer with libasan preloaded into the interpreter.
+if isocast_py.found() and get_option('b_sanitize').contains('address') and cc.get_id() == 'gcc'
+  libasan = run_command(cc.cmd_array() + ['-print-file-name=libasan.so'], check: true).stdout().strip()
+  test('python-close-in-callback-asan', isocast_py,
+       args: [meson.project_source_root() / 'bindings/python/tests/scripts/close_in_callback.py',
+              '20', '--spin'],
+       env: {'ISOCAST_LIBRARY': libisocast.full_path(), 'LD_PRELOAD': libasan,
+             'ASAN_OPTIONS': 'detect_leaks=0',
+             'PYTHONPATH': meson.project_source_root() / 'bindings/python/src',
+             'PYTHONDONTWRITEBYTECODE': '1'},
+       depends: libisocast, suite: 'asan', timeout: 300)
+endif
+
 # ---- Rust bindings (suite 'bindings'): cargo test against the library just built
 # bindings/rust has no crate dependencies (Cargo.lock is committed), so this
 # runs offline.  ISOCAST_LIB_DIR makes isocast-sys link this build's library

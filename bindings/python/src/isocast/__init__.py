@@ -1072,13 +1072,15 @@ class Renderer(_Handle):
 
     @staticmethod
     def _free(core):
-        ptr = core.take()
+        with core.lock:                 # see _start: one of the two cancels a new frame
+            ptr, core.ptr = core.ptr, None
+            fid = core.frame_id
         if not ptr:
             return
-        if core.frame_id:
+        if fid:
             try:
-                lib.isocast_renderer_cancel(ptr, core.frame_id)
-                lib.isocast_renderer_wait(ptr, core.frame_id, -1)
+                lib.isocast_renderer_cancel(ptr, fid)
+                lib.isocast_renderer_wait(ptr, fid, -1)
             except IsocastError:        # CANCELLED; or closed from its own callback
                 pass
         lib.isocast_renderer_release(ptr)
@@ -1232,7 +1234,12 @@ class Renderer(_Handle):
             for old in [k for k, f in self._pending.items() if f.done and f.error is None]:
                 del self._pending[old]
             self._pending[fid.value] = frame
-        self._core.frame_id = fid.value
+        core = self._core
+        with core.lock:
+            core.frame_id = fid.value
+            closed = core.ptr is None
+        if closed:                      # close() ran before the id was known: it could not cancel
+            lib.isocast_renderer_cancel(ptr, fid.value)
         return fid.value
 
     def _finish(self, ptr, fid, timeout):
