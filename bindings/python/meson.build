@@ -13,6 +13,12 @@ project('isocast-python',
 
 py = import('python').find_installation(pure: false)
 
+if not import('fs').exists('subprojects/isocast/meson.build')
+  error('the C library is built from the isocast repository (subprojects/isocast links to ' +
+        'its root): build from a checkout, e.g. pip install ./bindings/python; an sdist ' +
+        'does not carry the C sources')
+endif
+
 isocast_proj = subproject('isocast',
   default_options: ['tests=disabled', 'examples=false', 'bench=false'])
 libisocast = isocast_proj.get_variable('libisocast')

@@ -93,6 +93,10 @@ CHECK = textwrap.dedent("""
     out["hit_pixels"] = sum(1 for a in color[3::4] if a == 255)
     out["centre_alpha"] = color[(24 * 64 + 32) * 4 + 3]
     out["corner_alpha"] = color[3]
+    from importlib import metadata
+    out["in_record"] = any(str(f).replace(os.sep, "/") == "isocast/" + os.path.basename(bundled)
+                           for f in metadata.files("isocast") or ())
+    out["dist_version"] = metadata.version("isocast")
     out["version"] = isocast.version()
     out["package_version"] = isocast.__version__
     print(json.dumps(out))
@@ -183,8 +187,11 @@ def main(argv):
                         % (out["centre_alpha"], out["corner_alpha"]))
     if not out["png_signature"]:
         problems.append("write_png did not write a PNG")
-    if out["version"] != out["package_version"]:
-        problems.append("library %s, package %s" % (out["version"], out["package_version"]))
+    if not out["in_record"]:
+        problems.append("the wheel's RECORD does not list the bundled library")
+    if not out["version"] == out["package_version"] == out["dist_version"]:
+        problems.append("library %s, package %s, distribution %s"
+                        % (out["version"], out["package_version"], out["dist_version"]))
     if problems:
         fail("; ".join(problems), res.stdout)
     print("ok: %s loaded from the package, %d of %d pixels hit; venv %.1f s, "

@@ -1,6 +1,9 @@
 """isocast: Python bindings (ctypes, no compiled extension) for libisocast.
 
     import isocast
+    rgba = isocast.render(array, 0.5, view=(60, 30, 1), size=256)   # (256, 256, 4) uint8
+
+    import isocast
     with isocast.Volume.generate(isocast.Generator.MARSCHNER_LOBB, 64) as vol, \\
          isocast.Index(vol) as index, isocast.Renderer(index) as r:
         r.set(isocast.Param.IMAGE_WIDTH, 256)
@@ -19,7 +22,15 @@ Failures raise :class:`IsocastError` with the library's status name, its
 message and the integer code (see :class:`Status`).
 
 numpy is optional: without it the framebuffer comes back as ``bytes`` and
-volumes can be made with :meth:`Volume.from_buffer` (copied) or the loaders.
+volumes can be made with :meth:`Volume.from_buffer` (copied) or the loaders
+(:func:`render` needs numpy).
+
+The library is ``$ISOCAST_LIBRARY`` if set, else the copy bundled in this
+package by ``pip install``, else the system's ``libisocast.so.0``
+(``isocast._ffi.LIBRARY_PATH`` says which).  Arguments are type-checked before
+they reach C: a str or bool for a number, a float or bool for an integer
+(bools are taken by the 0/1 switches only) raise TypeError; a path with a NUL
+byte raises ValueError.
 """
 import atexit
 import contextlib

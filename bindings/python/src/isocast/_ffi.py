@@ -195,7 +195,9 @@ STRUCTS = {
 
 # ---- loading -------------------------------------------------------------------
 def _candidates():
-    """Where to look, in order: next to the package, then the system."""
+    """Where to look after $ISOCAST_LIBRARY, in order: the copy bundled next to
+    this module (what ``pip install ./bindings/python`` puts there), then the
+    system's loader."""
     if sys.platform == "win32":
         names = ["isocast-%d.dll" % ABI_MAJOR, "libisocast-%d.dll" % ABI_MAJOR, "isocast.dll"]
     elif sys.platform == "darwin":
@@ -224,8 +226,9 @@ def _load():
             return ctypes.CDLL(name), name
         except OSError as e:
             errors.append(str(e))
-    raise ImportError("cannot load libisocast (soname major %d); install it or set "
-                      "ISOCAST_LIBRARY to its path (tried: %s)" % (ABI_MAJOR, "; ".join(errors)))
+    raise ImportError("cannot load libisocast (soname major %d): pip install ./bindings/python "
+                      "bundles one, or install it, or set ISOCAST_LIBRARY to its path "
+                      "(tried: %s)" % (ABI_MAJOR, "; ".join(errors)))
 
 
 lib, LIBRARY_PATH = _load()
