@@ -94,7 +94,7 @@ if isocast_py.found()
               meson.project_source_root() / 'bindings/python',
               meson.current_build_dir() / 'pip-install'],
        env: {'PYTHONDONTWRITEBYTECODE': '1'},
-       suite: 'bindings', timeout: 420)
+       suite: 'bindings', timeout: 300)
 endif
 
 # ---- Python under AddressSanitizer (suite 'asan', sanitized builds with gcc only):

@@ -314,14 +314,14 @@ def channel_mask(*channels):
     """The ``Param.CHANNELS`` bitmask (``ISOCAST_CHANNEL_BIT``) of the given channels."""
     mask = 0
     for c in channels:
-        mask |= 1 << operator.index(c)
+        mask |= 1 << _u32(c, "channel")
     return mask
 
 
 def stage_names(mask):
     """The names of the :class:`Stage` bits set in ``mask``, lowest bit first;
     a bit this module does not know is named ``"BIT<n>"``."""
-    mask = operator.index(mask)
+    mask = _u64(mask, "stage mask")
     known = {int(m): m.name for m in Stage.__members__.values()}
     return [known.get(1 << bit, "BIT%d" % bit)
             for bit in range(mask.bit_length()) if mask >> bit & 1]
