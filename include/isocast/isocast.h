@@ -324,10 +324,12 @@ ISOCAST_API isocast_status    isocast_renderer_create(isocast_renderer **out, is
 ISOCAST_API isocast_renderer *isocast_renderer_retain(isocast_renderer *r);
 /* Drops one reference.  A frame in flight holds a reference of its own, so
  * the last caller reference may go at any time, even from the frame
- * callback: the frame then runs to its end (or is cancelled), its DONE
- * event is delivered, and the renderer is freed after it.  A caller that
- * still wants to wait() for the frame must hold a reference until wait()
- * returns.  Since 0.1.                                                      */
+ * callback: release does not cancel the frame (cancel first for that); the
+ * frame runs to its end, its DONE event is delivered, and the renderer is
+ * freed after the DONE callback returns.  Like every renderer function,
+ * wait() needs a reference of the caller's own for the whole call: a thread
+ * that waits while another thread or the callback may drop the last other
+ * reference retains before waiting and releases after.  Since 0.1.         */
 ISOCAST_API void              isocast_renderer_release(isocast_renderer *r);
 
 /* ==== Parameters ============================================================
