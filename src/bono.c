@@ -10,6 +10,16 @@
 
 #include <stdlib.h>
 
+const uint8_t isocast__popcount8_table[256] = {
+#define ISOCAST__P2(n) n, n + 1, n + 1, n + 2
+#define ISOCAST__P4(n) ISOCAST__P2(n), ISOCAST__P2(n + 1), ISOCAST__P2(n + 1), ISOCAST__P2(n + 2)
+#define ISOCAST__P6(n) ISOCAST__P4(n), ISOCAST__P4(n + 1), ISOCAST__P4(n + 1), ISOCAST__P4(n + 2)
+    ISOCAST__P6(0), ISOCAST__P6(1), ISOCAST__P6(1), ISOCAST__P6(2)
+#undef ISOCAST__P2
+#undef ISOCAST__P4
+#undef ISOCAST__P6
+};
+
 static uint8_t ceil_log2(uint32_t n)
 {
     uint8_t l = 0;

@@ -48,7 +48,7 @@ int isocast__level_of_solver(int method, int steps)
  * Outside 2^-60..2^60 the float cubic's squares would underflow or overflow,
  * so such corners are first scaled by a power of two that brings the largest
  * near 1: no sign and no root changes. */
-static void corners_to_float(const double g[8], float gf[8])
+static inline void corners_to_float(const double g[8], float gf[8])
 {
     double m = 0.0;
     int i, ex;

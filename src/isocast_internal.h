@@ -174,13 +174,10 @@ typedef struct isocast__bono_node {
 
 #define ISOCAST__BLOCK_CHILDREN 0xffffffffu
 
-/* Set bits of an 8-bit mask (no -mpopcnt assumed). */
-static inline uint32_t isocast__popcount8(uint32_t m)
-{
-    m = m - ((m >> 1) & 0x55u);
-    m = (m & 0x33u) + ((m >> 2) & 0x33u);
-    return (m + (m >> 4)) & 0x0fu;
-}
+/* Set bits of an 8-bit mask (no -mpopcnt assumed): a table, the BONO walk's
+ * one memory access per child step. */
+extern const uint8_t isocast__popcount8_table[256];
+static inline uint32_t isocast__popcount8(uint32_t m) { return isocast__popcount8_table[m & 0xffu]; }
 
 /* ---- bono.c: one step down the BONO tree -------------------------------------------
  * The split planes of node nd (cells along axis a; has[a] = 0 where the node
