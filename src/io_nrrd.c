@@ -8,9 +8,13 @@
  *  - A type the NRRD spec defines but a volume cannot hold (int, signed char,
  *    int64, block ...) is UNSUPPORTED; a word that is no NRRD type is FORMAT.
  *  - endian defaults to little when missing (teem writes it, some tools do not).
- *  - Spacing per axis: the length of its "space directions" vector, else its
- *    "spacings" value (nan => 1, sign dropped), else 1.  The directions' rotation
- *    cannot be represented by a volume and is dropped.
+ *  - Geometry: three "space directions" vectors go through
+ *    isocast__layout_orient (axis-aligned: exact world coordinates, an axis
+ *    along -world flipped; otherwise the rotation is dropped and flagged).
+ *    With "none" for an axis, each axis's spacing is the length of its vector,
+ *    else its "spacings" value (nan => 1, sign dropped), else 1, in file order.
+ *  - Sizes over the volume limits are FORMAT (a bad file, not a bad argument).
+ *  - Text from the header is escaped (\xNN) in messages.
  *  - "byte skip: -1" (raw only) puts the data at the end of the file; for gzip,
  *    byte skip counts decompressed bytes, as teem does.  "line skip" counts lines
  *    of the data file before any byte skip or decompression.
@@ -37,6 +41,7 @@ typedef struct nrrd_header {
     int      encoding;
     int      big_endian;
     double   spacings[3];   /* NaN: not given */
+    double   dir[3][3];     /* dir[a]: axis a's vector */
     double   dir_len[3];    /* 0: not given or "none" */
     double   origin[3];
     int64_t  byte_skip;     /* -1: data at the end of the file */
@@ -52,10 +57,17 @@ typedef struct nrrd_parse {
     const char   *field;
 } nrrd_parse;
 
+/* The value, escaped, for a message. */
+static const char *esc_value(char *buf, const char *v)
+{
+    return isocast__esc(buf, ISOCAST__ESC_FIELD, v, strlen(v));
+}
+
 static isocast_status bad_value(const nrrd_parse *p, const char *value, const char *why)
 {
-    return isocast__fail(ISOCAST_ERR_FORMAT, "%s:%lu: %s: '%.48s' %s", p->path, p->line, p->field,
-                         value, why);
+    char esc[ISOCAST__ESC_FIELD];
+    return isocast__fail(ISOCAST_ERR_FORMAT, "%s:%lu: %s: '%s' %s", p->path, p->line, p->field,
+                         esc_value(esc, value), why);
 }
 
 /* ---- numbers and vectors ------------------------------------------------------ */
@@ -131,6 +143,7 @@ static const char *const other_nrrd_types[] = {
 
 static isocast_status f_type(nrrd_parse *p, const char *v)
 {
+    char esc[ISOCAST__ESC_FIELD];
     size_t i;
     for (i = 0; i < COUNT_OF(nrrd_types); i++)
         if (!strcmp(v, nrrd_types[i].name)) {
@@ -142,7 +155,7 @@ static isocast_status f_type(nrrd_parse *p, const char *v)
         if (!strcmp(v, other_nrrd_types[i]))
             return isocast__fail(ISOCAST_ERR_UNSUPPORTED,
                                  "%s:%lu: type '%s' is not supported (uchar, ushort, short, float, double are)",
-                                 p->path, p->line, v);
+                                 p->path, p->line, esc_value(esc, v));
     return bad_value(p, v, "is not a NRRD type");
 }
 
@@ -182,12 +195,13 @@ static isocast_status f_sizes(nrrd_parse *p, const char *v)
 
 static isocast_status f_encoding(nrrd_parse *p, const char *v)
 {
+    char esc[ISOCAST__ESC_FIELD];
     if (!strcmp(v, "raw")) p->h->encoding = ENC_RAW;
     else if (!strcmp(v, "gzip") || !strcmp(v, "gz")) p->h->encoding = ENC_GZIP;
     else
         return isocast__fail(ISOCAST_ERR_UNSUPPORTED,
-                             "%s:%lu: encoding '%.48s' is not supported (raw and gzip are)", p->path,
-                             p->line, v);
+                             "%s:%lu: encoding '%s' is not supported (raw and gzip are)", p->path,
+                             p->line, esc_value(esc, v));
     return ISOCAST_OK;
 }
 
@@ -228,6 +242,7 @@ static isocast_status f_space_directions(nrrd_parse *p, const char *v)
         }
         if (!parse_vec3(&s, d))
             return bad_value(p, v, "needs 3 vectors \"(x,y,z)\" or \"none\"");
+        memcpy(p->h->dir[a], d, sizeof d);
         p->h->dir_len[a] = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
         if (!(p->h->dir_len[a] > 0.0) || !isfinite(p->h->dir_len[a]))
             return bad_value(p, v, "has a zero-length vector");
@@ -268,6 +283,7 @@ static isocast_status f_line_skip(nrrd_parse *p, const char *v)
 
 static isocast_status f_data_file(nrrd_parse *p, const char *v)
 {
+    char esc[ISOCAST__ESC_FIELD];
     size_t n = strlen(v);
     /* "LIST" and "format min max step" name many files, one per slice. */
     if (!strncmp(v, "LIST", 4) && (v[4] == '\0' || v[4] == ' ' || v[4] == '\t'))
@@ -275,8 +291,8 @@ static isocast_status f_data_file(nrrd_parse *p, const char *v)
                              p->path, p->line);
     if (strchr(v, '%') && strpbrk(v, " \t"))
         return isocast__fail(ISOCAST_ERR_UNSUPPORTED,
-                             "%s:%lu: data file '%.48s': multiple data files are not supported",
-                             p->path, p->line, v);
+                             "%s:%lu: data file '%s': multiple data files are not supported",
+                             p->path, p->line, esc_value(esc, v));
     if (n == 0) return bad_value(p, v, "is empty");
     free(p->h->data_file);
     p->h->data_file = (char *)malloc(n + 1);
@@ -301,13 +317,14 @@ static const struct { const char *name; field_fn fn; } nrrd_fields[] = {
 static isocast_status parse_line(nrrd_parse *p, char *line)
 {
     char *kv = strstr(line, ":="), *sep = strstr(line, ": "), *value, *end;
+    char esc[ISOCAST__ESC_FIELD];
     size_t i;
     if (kv && (!sep || kv < sep)) return ISOCAST_OK;
     if (!sep) {
         size_t n = strlen(line);
         if (n == 0 || line[n - 1] != ':')
-            return isocast__fail(ISOCAST_ERR_FORMAT, "%s:%lu: '%.48s' is not a \"field: value\" line",
-                                 p->path, p->line, line);
+            return isocast__fail(ISOCAST_ERR_FORMAT, "%s:%lu: '%s' is not a \"field: value\" line",
+                                 p->path, p->line, esc_value(esc, line));
         sep = line + n - 1;   /* "field:" with an empty value */
         *sep = '\0';
         value = sep;
@@ -384,11 +401,32 @@ static isocast_status missing(const char *path, const char *field)
     return isocast__fail(ISOCAST_ERR_FORMAT, "%s: the header has no '%s' field", path, field);
 }
 
+/* Spacing and origin: three direction vectors are a full orientation;
+ * otherwise lengths or spacings per axis, in file order. */
+static void header_geometry(const nrrd_header *h, isocast__sample_layout *lay)
+{
+    int a, r;
+    if (h->dir_len[0] > 0.0 && h->dir_len[1] > 0.0 && h->dir_len[2] > 0.0) {
+        double m[3][3];
+        for (a = 0; a < 3; a++)
+            for (r = 0; r < 3; r++) m[r][a] = h->dir[a][r];
+        isocast__layout_orient(lay, m, h->origin);
+        return;
+    }
+    for (a = 0; a < 3; a++) {
+        lay->spacing[a] = h->dir_len[a] > 0.0 ? h->dir_len[a]
+                        : isnan(h->spacings[a]) ? 1.0 : h->spacings[a];
+        lay->origin[a] = h->origin[a];
+        for (r = 0; r < 3; r++)
+            if (h->dir_len[a] > 0.0 && r != a && fabs(h->dir[a][r]) > 1e-4 * h->dir_len[a])
+                lay->flags |= ISOCAST_VOLUME_ORIENTATION_DROPPED;
+    }
+}
+
 /* Cross-field checks and the sample layout, before any data is touched. */
 static isocast_status header_layout(const nrrd_header *h, const char *path, isocast__sample_layout *lay)
 {
     isocast_status st;
-    int a;
     memset(lay, 0, sizeof *lay);
     if (!h->has_type) return missing(path, "type");
     if (!h->has_dimension) return missing(path, "dimension");
@@ -396,19 +434,11 @@ static isocast_status header_layout(const nrrd_header *h, const char *path, isoc
     if (h->num_sizes != h->dimension)
         return isocast__fail(ISOCAST_ERR_FORMAT, "%s: sizes has %d values but dimension is %d", path,
                              h->num_sizes, h->dimension);
-    for (a = 0; a < 3; a++) {
-        if (h->sizes[a] > UINT32_MAX)
-            return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT,
-                                 "%s: sizes[%d] = %llu: each axis needs 1..65535 samples", path, a,
-                                 (unsigned long long)h->sizes[a]);
-        lay->dims[a] = (uint32_t)h->sizes[a];
-        lay->spacing[a] = h->dir_len[a] > 0.0 ? h->dir_len[a]
-                        : isnan(h->spacings[a]) ? 1.0 : h->spacings[a];
-        lay->origin[a] = h->origin[a];
-    }
+    if ((st = isocast__file_dims(path, h->sizes, h->type, lay->dims)) != ISOCAST_OK) return st;
     lay->type = h->type;
     lay->big_endian = h->big_endian;
-    if (!isocast__checked_count(lay->dims, lay->type, &st)) return st;
+    lay->format = ISOCAST_FORMAT_NRRD;
+    header_geometry(h, lay);
     if (h->byte_skip < 0 && h->encoding != ENC_RAW)
         return isocast__fail(ISOCAST_ERR_FORMAT, "%s: byte skip -1 needs raw encoding", path);
     if (!h->data_file && !h->terminated)
@@ -437,22 +467,6 @@ static isocast_status parse_header(FILE *fp, const char *path, nrrd_header *h, i
 }
 
 /* ---- the data -------------------------------------------------------------------- */
-
-/* The detached data file, relative to the header's directory unless absolute. */
-static isocast_status open_detached(const char *hdr_path, const char *file, FILE **fp, char **name)
-{
-    const char *slash = strrchr(hdr_path, '/');
-    size_t dir = file[0] == '/' || !slash ? 0 : (size_t)(slash - hdr_path) + 1;
-    size_t n = strlen(file);
-    *name = (char *)malloc(dir + n + 1);
-    if (!*name) return isocast__fail(ISOCAST_ERR_OUT_OF_MEMORY, "data file name");
-    memcpy(*name, hdr_path, dir);
-    memcpy(*name + dir, file, n + 1);
-    *fp = fopen(*name, "rb");
-    if (!*fp)
-        return isocast__fail(ISOCAST_ERR_IO, "cannot open the data file %s: %s", *name, strerror(errno));
-    return ISOCAST_OK;
-}
 
 static isocast_status skip_lines(FILE *fp, const char *name, uint64_t lines)
 {
@@ -498,33 +512,44 @@ static isocast_status read_data(isocast_volume **out, FILE *fp, const char *name
     isocast_status st = skip_lines(fp, name, h->line_skip);
     if (st != ISOCAST_OK) return st;
     if (h->encoding == ENC_GZIP)
-        return isocast__read_samples_gzip(out, fp, name, (uint64_t)h->byte_skip, lay);
+        return isocast__read_samples_z(out, fp, name, ISOCAST__Z_GZIP, (uint64_t)h->byte_skip, lay);
     if ((st = seek_raw(fp, name, h, bytes)) != ISOCAST_OK) return st;
     return isocast__read_samples(out, fp, name, lay);
 }
 
-isocast_status isocast_volume_load_nrrd(isocast_volume **out, const char *path)
+isocast_status isocast__load_nrrd(isocast_volume **out, FILE *fp, const char *path,
+                                  const isocast__load_opts *opts)
 {
     nrrd_header h;
     isocast__sample_layout lay;
     isocast_status st;
-    char *data_name = NULL;
+    char *data_name = NULL, esc[ISOCAST__ESC_PATH];
+    FILE *data = NULL;
+
+    *out = NULL;
+    st = parse_header(fp, path, &h, &lay);
+    if (st == ISOCAST_OK && h.data_file) {
+        st = isocast__open_data_file(path, h.data_file, opts, &data, &data_name);
+        if (st == ISOCAST_OK) isocast__esc(esc, sizeof esc, data_name, strlen(data_name));
+    }
+    if (st == ISOCAST_OK) st = read_data(out, data ? data : fp, data ? esc : path, &h, &lay);
+    if (data) fclose(data);
+    free(data_name);
+    free(h.data_file);
+    return st;
+}
+
+isocast_status isocast_volume_load_nrrd(isocast_volume **out, const char *path)
+{
+    isocast__load_opts opts = {0};
+    isocast_status st;
     FILE *fp;
 
     if (!out) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "out is NULL");
     *out = NULL;
     if (!path) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "path is NULL");
-    fp = fopen(path, "rb");
-    if (!fp) return isocast__fail(ISOCAST_ERR_IO, "cannot open %s: %s", path, strerror(errno));
-    st = parse_header(fp, path, &h, &lay);
-    if (st == ISOCAST_OK && h.data_file) {
-        fclose(fp);
-        fp = NULL;
-        st = open_detached(path, h.data_file, &fp, &data_name);
-    }
-    if (st == ISOCAST_OK) st = read_data(out, fp, data_name ? data_name : path, &h, &lay);
-    if (fp) fclose(fp);
-    free(data_name);
-    free(h.data_file);
+    if ((st = isocast__open_regular(path, "", &fp)) != ISOCAST_OK) return st;
+    st = isocast__load_nrrd(out, fp, path, &opts);
+    fclose(fp);
     return st;
 }

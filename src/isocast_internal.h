@@ -132,6 +132,8 @@ struct isocast_volume {
     double              vmin, vmax;     /* finite range; NaN if none */
     double              suggested_iso;  /* NaN if none */
     uint64_t            nonfinite;
+    uint32_t            file_flags;     /* isocast_volume_flag bits, set by loaders */
+    isocast_file_format file_format;    /* 0: not read from a file */
 };
 
 /* Allocates a library-owned volume with bricked storage (contents zero).

@@ -6,7 +6,7 @@
 
 /* Size of the first published isocast_volume_desc (LP64).  Frozen at release. */
 #define ISOCAST__VOLUME_DESC_V1_SIZE offsetof(isocast_volume_desc, reserved)  /* the first layout: reserved words are optional; frozen */
-#define ISOCAST__VOLUME_INFO_V1_SIZE sizeof(isocast_volume_info)
+#define ISOCAST__VOLUME_INFO_V1_SIZE offsetof(isocast_volume_info, flags)  /* 0.1's layout (88 on LP64); frozen */
 
 /* The largest volume accepted: 2^40 samples (a TB of u8) and 65535 per axis keep
  * every derived count (cells, blocks, codes) inside its integer type.        */
@@ -229,6 +229,8 @@ isocast_status isocast_volume_get_info(const isocast_volume *v, isocast_volume_i
                                        isocast_scalar_size(v->type);
     info.borrowed = v->release_fn != NULL;
     info.nonfinite_count = v->nonfinite > UINT32_MAX ? UINT32_MAX : (uint32_t)v->nonfinite;
+    info.flags = v->file_flags;
+    info.format = v->file_format;
     return isocast__write_versioned(out, &info, sizeof info, offsetof(isocast_volume_info, value_min),
                                     "volume info");
 }

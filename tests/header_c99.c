@@ -16,6 +16,7 @@ int main(void)
     isocast_index_info xi = ISOCAST_INDEX_INFO_INIT;
     isocast_frame_stats fs = ISOCAST_FRAME_STATS_INIT;
     isocast_thread_stats ts = ISOCAST_THREAD_STATS_INIT;
+    isocast_load_desc ld = ISOCAST_LOAD_DESC_INIT;
     int bad = 0;
     bad |= vd.size != sizeof vd;
     bad |= rd.size != sizeof rd;
@@ -25,6 +26,7 @@ int main(void)
     bad |= xi.size != sizeof xi;
     bad |= fs.size != sizeof fs;
     bad |= ts.size != sizeof ts;
+    bad |= ld.size != sizeof ld;
     bad |= !ISOCAST_HAS_FIELD(&vi, isocast_volume_info, nonfinite_count);
     bad |= ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_DEPTH) != 4;
     if (isocast_version_number() != ISOCAST_VERSION_NUMBER) {

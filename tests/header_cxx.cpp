@@ -16,6 +16,7 @@ int main()
     isocast_index_info xi = ISOCAST_INDEX_INFO_INIT;
     isocast_frame_stats fs = ISOCAST_FRAME_STATS_INIT;
     isocast_thread_stats ts = ISOCAST_THREAD_STATS_INIT;
+    isocast_load_desc ld = ISOCAST_LOAD_DESC_INIT;
     bool bad = false;
     bad |= vd.size != sizeof vd || vd.data != nullptr || vd.reserved[3] != 0;
     bad |= rd.size != sizeof rd;
@@ -25,6 +26,7 @@ int main()
     bad |= xi.size != sizeof xi;
     bad |= fs.size != sizeof fs;
     bad |= ts.size != sizeof ts;
+    bad |= ld.size != sizeof ld || ld.flags != 0 || ld.reserved[3] != 0;
     bad |= !ISOCAST_HAS_FIELD(&vi, isocast_volume_info, nonfinite_count);
     bad |= ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_DEPTH) != 4;
     isocast_frame_fn fn = nullptr;

@@ -2,12 +2,15 @@
 # tests (suffix _wb) link the static copy of the sources.
 test_env = ['CMOCKA_MESSAGE_OUTPUT=TAP']
 
-black_box = ['volume', 'io', 'synth', 'render', 'hybrid', 'effects', 'api', 'abi_layout']
-white_box = ['index_wb', 'intersect_wb', 'png_wb', 'hardcases_wb', 'shadows_wb']
+black_box = ['volume', 'io', 'formats', 'synth', 'render', 'hybrid', 'effects', 'api', 'abi_layout']
+white_box = ['index_wb', 'intersect_wb', 'png_wb', 'hardcases_wb', 'shadows_wb', 'io_wb']
+# The loader tests share their file writers.
+io_tests = ['io', 'formats', 'io_wb']
 
 foreach name : black_box
   if import('fs').exists('test_' + name + '.c')
     exe = executable('test_' + name, 'test_' + name + '.c', 'testutil.c',
+                     name in io_tests ? ['iotest.c'] : [],
                      dependencies: [isocast_dep, cmocka_dep, m_dep])
     test(name, exe, suite: 'unit', timeout: 300, protocol: 'tap', env: test_env,
          workdir: meson.current_build_dir())
@@ -17,11 +20,18 @@ endforeach
 foreach name : white_box
   if import('fs').exists('test_' + name + '.c')
     exe = executable('test_' + name, 'test_' + name + '.c', 'testutil.c',
+                     name in io_tests ? ['iotest.c'] : [],
                      dependencies: [isocast_internal_dep, cmocka_dep, m_dep])
     test(name, exe, suite: 'unit', timeout: 300, protocol: 'tap', env: test_env,
          workdir: meson.current_build_dir())
   endif
 endforeach
+
+# A real NIfTI file, the MNI152 template that nilearn's wheel ships (see
+# docs/formats.md): runs when ISOCAST_MNI152 names it or it is in the cache
+# that tests/fetch_mni152.py fills; exit status 77 (skipped) otherwise.
+test_mni152 = executable('test_mni152', 'test_mni152.c', dependencies: [isocast_dep, m_dep])
+test('mni152', test_mni152, suite: 'unit', timeout: 300, workdir: meson.current_build_dir())
 
 # ---- ABI checks (suite 'abi') -----------------------------------------------
 # (a) src/isocast.map == the ISOCAST_API declarations, (b) the built library

@@ -69,7 +69,7 @@ ABI_STATIC(offsetof(isocast_generator_desc, num_threads) == 72);
 ABI_STATIC(offsetof(isocast_generator_desc, reserved32) == 76);
 ABI_STATIC(offsetof(isocast_generator_desc, reserved) == 80);
 
-ABI_STATIC(sizeof(isocast_volume_info) == 88);
+ABI_STATIC(sizeof(isocast_volume_info) == 96);
 ABI_STATIC(offsetof(isocast_volume_info, dims) == 8);
 ABI_STATIC(offsetof(isocast_volume_info, type) == 20);
 ABI_STATIC(offsetof(isocast_volume_info, spacing) == 24);
@@ -80,6 +80,13 @@ ABI_STATIC(offsetof(isocast_volume_info, suggested_isovalue) == 64);
 ABI_STATIC(offsetof(isocast_volume_info, sample_bytes) == 72);
 ABI_STATIC(offsetof(isocast_volume_info, borrowed) == 80);
 ABI_STATIC(offsetof(isocast_volume_info, nonfinite_count) == 84);
+ABI_STATIC(offsetof(isocast_volume_info, flags) == 88);    /* since 0.2 */
+ABI_STATIC(offsetof(isocast_volume_info, format) == 92);
+
+ABI_STATIC(sizeof(isocast_load_desc) == 48);               /* since 0.2 */
+ABI_STATIC(offsetof(isocast_load_desc, format) == 8);
+ABI_STATIC(offsetof(isocast_load_desc, flags) == 12);
+ABI_STATIC(offsetof(isocast_load_desc, reserved) == 16);
 
 ABI_STATIC(sizeof(isocast_index_desc) == 48);
 ABI_STATIC(offsetof(isocast_index_desc, block_size) == 8);
@@ -165,12 +172,17 @@ static const pin pins[] = {
     OF(isocast_generator_desc, num_threads, 72), OF(isocast_generator_desc, reserved32, 76),
     OF(isocast_generator_desc, reserved, 80),
 
-    SZ(isocast_volume_info, 88),
+    SZ(isocast_volume_info, 96),
     OF(isocast_volume_info, size, 0), OF(isocast_volume_info, dims, 8), OF(isocast_volume_info, type, 20),
     OF(isocast_volume_info, spacing, 24), OF(isocast_volume_info, origin, 36),
     OF(isocast_volume_info, value_min, 48), OF(isocast_volume_info, value_max, 56),
     OF(isocast_volume_info, suggested_isovalue, 64), OF(isocast_volume_info, sample_bytes, 72),
     OF(isocast_volume_info, borrowed, 80), OF(isocast_volume_info, nonfinite_count, 84),
+    OF(isocast_volume_info, flags, 88), OF(isocast_volume_info, format, 92),
+
+    SZ(isocast_load_desc, 48),
+    OF(isocast_load_desc, size, 0), OF(isocast_load_desc, format, 8), OF(isocast_load_desc, flags, 12),
+    OF(isocast_load_desc, reserved, 16),
 
     SZ(isocast_index_desc, 48),
     OF(isocast_index_desc, size, 0), OF(isocast_index_desc, block_size, 8),
@@ -238,6 +250,7 @@ static void init_macros(void **state)
     isocast_index_info xi = ISOCAST_INDEX_INFO_INIT;
     isocast_frame_stats fs = ISOCAST_FRAME_STATS_INIT;
     isocast_thread_stats ts = ISOCAST_THREAD_STATS_INIT;
+    isocast_load_desc ld = ISOCAST_LOAD_DESC_INIT;
     (void)state;
     assert_int_equal(vd.size, sizeof vd);
     assert_int_equal(rd.size, sizeof rd);
@@ -247,6 +260,9 @@ static void init_macros(void **state)
     assert_int_equal(xi.size, sizeof xi);
     assert_int_equal(fs.size, sizeof fs);
     assert_int_equal(ts.size, sizeof ts);
+    assert_int_equal(ld.size, sizeof ld);
+    assert_int_equal(ld.format, ISOCAST_FORMAT_AUTO);
+    assert_int_equal(ld.flags, 0);
     assert_null(vd.data);
     assert_null(vd.release_fn);
     assert_int_equal(vd.reserved[3], 0);
@@ -256,6 +272,10 @@ static void init_macros(void **state)
     vi.size = offsetof(isocast_volume_info, nonfinite_count);
     assert_false(ISOCAST_HAS_FIELD(&vi, isocast_volume_info, nonfinite_count));
     assert_true(ISOCAST_HAS_FIELD(&vi, isocast_volume_info, borrowed));
+    /* a 0.1 caller's info ends before the fields of 0.2 */
+    vi.size = 88;
+    assert_true(ISOCAST_HAS_FIELD(&vi, isocast_volume_info, nonfinite_count));
+    assert_false(ISOCAST_HAS_FIELD(&vi, isocast_volume_info, flags));
 }
 
 /* What a frame callback is handed: info->size is the library's sizeof. */

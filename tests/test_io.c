@@ -2,162 +2,20 @@
  * byte order, the NRRD header features, and every error path.
  *
  * Files are written to the working directory (the build's tests dir) with the
- * prefix "io_".  gzip data is produced by a tiny writer below that emits stored
- * (uncompressed) deflate blocks: the tests link only libisocast, not zlib, and a
- * stored-block stream is ordinary gzip that the library's zlib must decode.
+ * prefix "io_".  gzip data comes from iotest.c's stored-block writer.
  *
  * Error codes pinned here: a NRRD type that the spec defines but a volume cannot
  * hold ("int") is UNSUPPORTED; a word that is no NRRD type ("banana") is FORMAT. */
-#include "testutil.h"
+#include "iotest.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <errno.h>
 #include <sys/stat.h>
 #include <sys/types.h>
-
-static const isocast_scalar_type all_types[] = {
-    ISOCAST_SCALAR_U8, ISOCAST_SCALAR_U16, ISOCAST_SCALAR_I16, ISOCAST_SCALAR_F32, ISOCAST_SCALAR_F64,
-};
-#define NUM_TYPES 5
-
-/* ---- sample data ------------------------------------------------------------- */
-
-/* Deterministic values spanning each type's range; exactly representable. */
-static double sample_value(isocast_scalar_type t, uint32_t i)
-{
-    uint32_t h = (i + 1u) * 2654435761u;
-    switch (t) {
-    case ISOCAST_SCALAR_U8:  return (double)(h >> 24);
-    case ISOCAST_SCALAR_U16: return (double)(h >> 16);
-    case ISOCAST_SCALAR_I16: return (double)((int32_t)(h >> 16) - 32768);
-    case ISOCAST_SCALAR_F32: return (double)(float)(sin(i * 0.7) * 1000.0 + i * 0.125);
-    default:                 return sin(i * 0.37) * 1e6 + i / 3.0;
-    }
-}
-
-/* Writes v as one sample of type t in the given byte order. */
-static void encode(unsigned char *dst, isocast_scalar_type t, double v, int big)
-{
-    size_t n = isocast_scalar_size(t), i;
-    uint64_t bits = 0;
-    switch (t) {
-    case ISOCAST_SCALAR_U8:  bits = (uint8_t)v; break;
-    case ISOCAST_SCALAR_U16: bits = (uint16_t)v; break;
-    case ISOCAST_SCALAR_I16: bits = (uint16_t)(int16_t)v; break;
-    case ISOCAST_SCALAR_F32: { float f = (float)v; uint32_t u; memcpy(&u, &f, 4); bits = u; break; }
-    default:                 memcpy(&bits, &v, 8); break;
-    }
-    for (i = 0; i < n; i++) dst[big ? n - 1 - i : i] = (unsigned char)(bits >> (8 * i));
-}
-
-static int host_big_endian(void)
-{
-    union { uint16_t u; unsigned char c[2]; } probe;
-    probe.u = 1;
-    return probe.c[0] == 0;
-}
-
-/* dims product samples of type t in file order; *n gets the byte count. */
-static unsigned char *make_samples(isocast_scalar_type t, int big, const uint32_t dims[3], size_t *n)
-{
-    size_t count = (size_t)dims[0] * dims[1] * dims[2], elem = isocast_scalar_size(t), i;
-    unsigned char *buf = malloc(count * elem + 1);
-    assert_non_null(buf);
-    for (i = 0; i < count; i++) encode(buf + i * elem, t, sample_value(t, (uint32_t)i), big);
-    *n = count * elem;
-    return buf;
-}
-
-/* Checks the info and every sample of a volume made from make_samples(). */
-static void check_volume(isocast_volume *v, isocast_scalar_type t, const uint32_t dims[3],
-                         const double spacing[3], const double origin[3])
-{
-    isocast_volume_info info = ISOCAST_VOLUME_INFO_INIT;
-    double lo = INFINITY, hi = -INFINITY;
-    uint32_t x, y, z, i = 0;
-    assert_non_null(v);
-    assert_ok(isocast_volume_get_info(v, &info));
-    assert_int_equal(info.type, t);
-    assert_int_equal(info.dims[0], dims[0]);
-    assert_int_equal(info.dims[1], dims[1]);
-    assert_int_equal(info.dims[2], dims[2]);
-    assert_float_equal(info.spacing.x, spacing[0], 1e-6);
-    assert_float_equal(info.spacing.y, spacing[1], 1e-6);
-    assert_float_equal(info.spacing.z, spacing[2], 1e-6);
-    assert_float_equal(info.origin.x, origin[0], 1e-6);
-    assert_float_equal(info.origin.y, origin[1], 1e-6);
-    assert_float_equal(info.origin.z, origin[2], 1e-6);
-    for (z = 0; z < dims[2]; z++)
-        for (y = 0; y < dims[1]; y++)
-            for (x = 0; x < dims[0]; x++, i++) {
-                double want = sample_value(t, i), got;
-                assert_ok(isocast_volume_get_value(v, x, y, z, &got));
-                if (got != want)
-                    fail_msg("type %d sample (%u,%u,%u): got %.17g, want %.17g", (int)t, x, y, z, got, want);
-                if (want < lo) lo = want;
-                if (want > hi) hi = want;
-            }
-    assert_true(info.value_min == lo);
-    assert_true(info.value_max == hi);
-    assert_int_equal(info.nonfinite_count, 0);
-}
-
-/* ---- files ------------------------------------------------------------------------ */
-
-/* Concatenates two buffers into a file. */
-static void write_parts(const char *path, const void *a, size_t na, const void *b, size_t nb)
-{
-    unsigned char *buf = malloc(na + nb + 1);
-    assert_non_null(buf);
-    if (na) memcpy(buf, a, na);
-    if (nb) memcpy(buf + na, b, nb);
-    tu_write_file(path, buf, na + nb);
-    free(buf);
-}
-
-static uint32_t crc32_of(const unsigned char *p, size_t n)
-{
-    uint32_t crc = 0xffffffffu;
-    int k;
-    while (n--) {
-        crc ^= *p++;
-        for (k = 0; k < 8; k++) crc = (crc & 1u) ? (crc >> 1) ^ 0xedb88320u : crc >> 1;
-    }
-    return ~crc;
-}
-
-static void put_le32(unsigned char *p, uint32_t v)
-{
-    p[0] = (unsigned char)v; p[1] = (unsigned char)(v >> 8);
-    p[2] = (unsigned char)(v >> 16); p[3] = (unsigned char)(v >> 24);
-}
-
-/* gzip member holding data in stored deflate blocks (RFC 1951 3.2.4, RFC 1952). */
-static unsigned char *gzip_stored(const unsigned char *data, size_t n, size_t *out_n)
-{
-    static const unsigned char head[10] = {0x1f, 0x8b, 8, 0, 0, 0, 0, 0, 0, 3};
-    unsigned char *buf = malloc(10 + (n / 65535 + 1) * 5 + n + 8), *p;
-    size_t left = n;
-    assert_non_null(buf);
-    memcpy(buf, head, 10);
-    p = buf + 10;
-    do {
-        size_t len = left < 65535 ? left : 65535;
-        *p++ = left == len ? 1 : 0;                     /* BFINAL, BTYPE = 00 */
-        p[0] = (unsigned char)len; p[1] = (unsigned char)(len >> 8);
-        p[2] = (unsigned char)~len; p[3] = (unsigned char)(~len >> 8);
-        p += 4;
-        memcpy(p, data + (n - left), len);
-        p += len;
-        left -= len;
-    } while (left);
-    put_le32(p, crc32_of(data, n));
-    put_le32(p + 4, (uint32_t)n);
-    *out_n = (size_t)(p + 8 - buf);
-    return buf;
-}
+#include <unistd.h>
 
 static const char *nrrd_type_name(isocast_scalar_type t)
 {
@@ -168,34 +26,6 @@ static const char *nrrd_type_name(isocast_scalar_type t)
     case ISOCAST_SCALAR_F32: return "float";
     default:                 return "double";
     }
-}
-
-/* ---- failure checks -------------------------------------------------------------- */
-
-static char poison_target;
-static char reset_msg[256];
-
-/* A non-NULL *out that a failing call must overwrite with NULL. */
-static isocast_volume *poison(void) { return (isocast_volume *)(void *)&poison_target; }
-
-/* Leaves a known message, so that a failure must be seen to set its own. */
-static void reset_message(void)
-{
-    isocast_volume_info info = ISOCAST_VOLUME_INFO_INIT;
-    assert_int_equal(isocast_volume_get_info(NULL, &info), ISOCAST_ERR_INVALID_ARGUMENT);
-    snprintf(reset_msg, sizeof reset_msg, "%s", isocast_last_error_message());
-}
-
-static void check_failure(isocast_status got, isocast_status want, const isocast_volume *v,
-                          const char *substr)
-{
-    const char *msg = isocast_last_error_message();
-    if (got != want)
-        fail_msg("got %s, want %s (%s)", isocast_status_name(got), isocast_status_name(want), msg);
-    assert_null(v);
-    assert_true(msg[0] != '\0');
-    if (!strcmp(msg, reset_msg)) fail_msg("the failure left the previous message '%s'", msg);
-    if (substr && !strstr(msg, substr)) fail_msg("message '%s' does not mention '%s'", msg, substr);
 }
 
 static void nrrd_expect(const char *path, isocast_status want, const char *substr)
@@ -648,23 +478,26 @@ static void test_nrrd_errors_unsupported(void **state)
               ISOCAST_ERR_UNSUPPORTED, "data file");
 }
 
-/* Absurd sizes are rejected before anything is allocated for them. */
+/* Absurd sizes are rejected before anything is allocated for them, as a bad
+ * file (FORMAT), naming the sizes. */
 static void test_nrrd_errors_sizes(void **state)
 {
     (void)state;
     nrrd_fail("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2147483648 1 1\n" HDR_TAIL, eight, 8,
-              ISOCAST_ERR_INVALID_ARGUMENT, "2147483648");
+              ISOCAST_ERR_FORMAT, "2147483648");
+    nrrd_fail("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 65536 1 1\n" HDR_TAIL, eight, 8,
+              ISOCAST_ERR_FORMAT, "1..65535");
     nrrd_fail("NRRD0004\ntype: float\ndimension: 3\nsizes: 2147483648 2147483648 2147483648\n" HDR_TAIL,
-              eight, 8, ISOCAST_ERR_INVALID_ARGUMENT, NULL);
+              eight, 8, ISOCAST_ERR_FORMAT, "io_err.nrrd");
     /* the product of these overflows 64 bits */
     nrrd_fail("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4294967296 4294967296 4294967296\n" HDR_TAIL,
-              eight, 8, ISOCAST_ERR_INVALID_ARGUMENT, NULL);
+              eight, 8, ISOCAST_ERR_FORMAT, "4294967296");
     nrrd_fail("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 3000000000 3000000000 3000000000\n" HDR_TAIL,
-              eight, 8, ISOCAST_ERR_INVALID_ARGUMENT, NULL);
+              eight, 8, ISOCAST_ERR_FORMAT, NULL);
     nrrd_fail("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 99999999999999999999999 1 1\n" HDR_TAIL,
-              eight, 8, ISOCAST_ERR_INVALID_ARGUMENT, NULL);
+              eight, 8, ISOCAST_ERR_FORMAT, NULL);
     nrrd_fail("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 65535 65535 65535\n" HDR_TAIL,
-              eight, 8, ISOCAST_ERR_INVALID_ARGUMENT, "2^40");
+              eight, 8, ISOCAST_ERR_FORMAT, "2^40");
 }
 
 static void test_nrrd_errors_data(void **state)
@@ -701,6 +534,301 @@ static void test_nrrd_errors_data(void **state)
     free(data);
 }
 
+/* ---- geometry and info ----------------------------------------------------------- */
+
+/* Sample (x,y,z) of v is file sample (fx,fy,fz) of make_samples(t) with the
+ * flipped axes reversed. */
+static void check_flipped(isocast_volume *v, isocast_scalar_type t, const uint32_t d[3], const int flip[3])
+{
+    uint32_t x, y, z;
+    for (z = 0; z < d[2]; z++)
+        for (y = 0; y < d[1]; y++)
+            for (x = 0; x < d[0]; x++) {
+                uint32_t fx = flip[0] ? d[0] - 1 - x : x, fy = flip[1] ? d[1] - 1 - y : y,
+                         fz = flip[2] ? d[2] - 1 - z : z;
+                double got, want = sample_value(t, fx + d[0] * (fy + d[1] * fz));
+                assert_ok(isocast_volume_get_value(v, x, y, z, &got));
+                if (got != want) fail_msg("(%u,%u,%u): got %.17g, want %.17g", x, y, z, got, want);
+            }
+}
+
+static isocast_volume *load_attached(const char *fields, isocast_scalar_type t, const uint32_t dims[3])
+{
+    char header[1024];
+    isocast_volume *v = NULL;
+    size_t n;
+    unsigned char *data = make_samples(t, 0, dims, &n);
+    snprintf(header, sizeof header, "NRRD0004\ntype: %s\ndimension: 3\nsizes: %u %u %u\nencoding: raw\n"
+             "endian: little\n%s\n\n", nrrd_type_name(t), dims[0], dims[1], dims[2], fields);
+    write_parts("io_geo.nrrd", header, strlen(header), data, n);
+    assert_ok(isocast_volume_load_nrrd(&v, "io_geo.nrrd"));
+    free(data);
+    return v;
+}
+
+/* Axis-aligned space directions keep the world coordinates: a negative axis is
+ * reversed and the origin moves to its other end; a rotation is dropped and
+ * flagged, the samples staying in file order. */
+static void test_nrrd_orientation(void **state)
+{
+    const uint32_t dims[3] = {9, 5, 6};
+    const int none[3] = {0, 0, 0}, xz[3] = {1, 0, 1};
+    isocast_volume_info info;
+    isocast_volume *v;
+    (void)state;
+    v = load_attached("space directions: (-0.5,0,0) (0,2,0) (0,0,-1)\nspace origin: (10,20,30)",
+                      ISOCAST_SCALAR_I16, dims);
+    info = info_of(v);
+    assert_int_equal(info.flags, ISOCAST_VOLUME_AXES_FLIPPED);
+    assert_int_equal(info.format, ISOCAST_FORMAT_NRRD);
+    assert_float_equal(info.spacing.x, 0.5, 1e-6);
+    assert_float_equal(info.spacing.y, 2.0, 1e-6);
+    assert_float_equal(info.spacing.z, 1.0, 1e-6);
+    assert_float_equal(info.origin.x, 10.0 - 0.5 * 8, 1e-6);   /* file sample 8 at x = 6 */
+    assert_float_equal(info.origin.y, 20.0, 1e-6);
+    assert_float_equal(info.origin.z, 30.0 - 5, 1e-6);
+    check_flipped(v, ISOCAST_SCALAR_I16, dims, xz);
+    isocast_volume_release(v);
+
+    /* a rotation about z: file order, lengths as spacing, flagged */
+    v = load_attached("space directions: (0.6,0.8,0) (-0.8,0.6,0) (0,0,-3)\nspace origin: (1,2,3)",
+                      ISOCAST_SCALAR_U8, dims);
+    info = info_of(v);
+    assert_int_equal(info.flags, ISOCAST_VOLUME_ORIENTATION_DROPPED);
+    assert_float_equal(info.spacing.x, 1.0, 1e-6);
+    assert_float_equal(info.spacing.z, 3.0, 1e-6);
+    assert_float_equal(info.origin.z, 3.0, 1e-6);
+    check_flipped(v, ISOCAST_SCALAR_U8, dims, none);
+    isocast_volume_release(v);
+
+    /* "none" for an axis: lengths per axis, an off-axis vector still flagged */
+    v = load_attached("space directions: none (0,3,0) (2,0,0)", ISOCAST_SCALAR_U8, dims);
+    assert_int_equal(info_of(v).flags, ISOCAST_VOLUME_ORIENTATION_DROPPED);
+    isocast_volume_release(v);
+    v = load_attached("space directions: (1,0,0) none (0,0,2)\nspacings: 1 4 1", ISOCAST_SCALAR_U8, dims);
+    info = info_of(v);
+    assert_int_equal(info.flags, 0);
+    assert_float_equal(info.spacing.y, 4.0, 1e-6);
+    isocast_volume_release(v);
+    /* plain spacings: nothing to flag */
+    v = load_attached("spacings: -2 1 1", ISOCAST_SCALAR_U8, dims);
+    info = info_of(v);
+    assert_int_equal(info.flags, 0);
+    assert_float_equal(info.spacing.x, 2.0, 1e-6);
+    check_flipped(v, ISOCAST_SCALAR_U8, dims, none);
+    isocast_volume_release(v);
+}
+
+static void test_info_format(void **state)
+{
+    const uint32_t dims[3] = {2, 3, 4};
+    isocast_raw_desc d = ISOCAST_RAW_DESC_INIT;
+    isocast_generator_desc g = ISOCAST_GENERATOR_DESC_INIT;
+    isocast_volume_info info, old;
+    isocast_volume *v = NULL;
+    size_t n;
+    unsigned char *data = make_samples(ISOCAST_SCALAR_U8, 0, dims, &n);
+    (void)state;
+    tu_write_file("io_info.raw", data, n);
+    d.path = "io_info.raw";
+    memcpy(d.dims, dims, sizeof d.dims);
+    d.type = ISOCAST_SCALAR_U8;
+    assert_ok(isocast_volume_load_raw(&v, &d));
+    info = info_of(v);
+    assert_int_equal(info.format, ISOCAST_FORMAT_RAW);
+    assert_int_equal(info.flags, 0);
+    /* a caller of 0.1 gets its 88 bytes and nothing past them */
+    memset(&old, 0xab, sizeof old);
+    old.size = 88;
+    assert_ok(isocast_volume_get_info(v, &old));
+    assert_int_equal(old.nonfinite_count, 0);
+    assert_int_equal(old.flags, 0xabababab);
+    isocast_volume_release(v);
+    g.generator = ISOCAST_GEN_SPHERE;
+    g.dims[0] = g.dims[1] = g.dims[2] = 8;
+    assert_ok(isocast_volume_generate(&v, &g));
+    info = info_of(v);
+    assert_int_equal(info.format, ISOCAST_FORMAT_AUTO);
+    assert_int_equal(info.flags, 0);
+    isocast_volume_release(v);
+    free(data);
+}
+
+/* ---- defects: non-regular files, data file confinement, messages ---------------------- */
+
+/* A FIFO as a raw file, a NRRD header or a detached NRRD's data file is
+ * refused at once (an alarm turns a hang into a failure). */
+static void test_fifo_refused(void **state)
+{
+    const uint32_t dims[3] = {2, 2, 2};
+    isocast_raw_desc d = ISOCAST_RAW_DESC_INIT;
+    const char *hdr = "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\ndata file: io_fifo\n";
+    (void)state;
+    unlink("io_fifo");
+    if (mkfifo("io_fifo", 0600) != 0) fail_msg("mkfifo: %s", strerror(errno));
+    alarm(60);
+    d.path = "io_fifo";
+    memcpy(d.dims, dims, sizeof d.dims);
+    d.type = ISOCAST_SCALAR_U8;
+    raw_expect(&d, ISOCAST_ERR_IO, "FIFO");
+    nrrd_expect("io_fifo", ISOCAST_ERR_IO, "FIFO");
+    tu_write_file("io_fifo.nhdr", hdr, strlen(hdr));
+    nrrd_expect("io_fifo.nhdr", ISOCAST_ERR_IO, "the data file io_fifo is a FIFO");
+    /* and a directory */
+    mkdir("io_dir", 0777);
+    nrrd_expect("io_dir", ISOCAST_ERR_IO, "directory");
+    d.path = "io_dir";
+    raw_expect(&d, ISOCAST_ERR_IO, "directory");
+    alarm(0);
+    unlink("io_fifo");
+}
+
+static void load_expect(const char *path, uint32_t flags, isocast_status want, const char *substr)
+{
+    isocast_load_desc d = ISOCAST_LOAD_DESC_INIT;
+    isocast_volume *v = poison();
+    isocast_status st;
+    d.flags = flags;
+    reset_message();
+    st = isocast_volume_load(&v, path, &d);
+    check_failure(st, want, v, substr);
+}
+
+static void load_ok(const char *path, uint32_t flags)
+{
+    isocast_load_desc d = ISOCAST_LOAD_DESC_INIT;
+    const uint32_t dims[3] = {2, 2, 2};
+    const double one[3] = {1, 1, 1}, zero[3] = {0, 0, 0};
+    isocast_volume *v = NULL;
+    d.flags = flags;
+    assert_ok(isocast_volume_load(&v, path, &d));
+    check_volume(v, ISOCAST_SCALAR_U8, dims, one, zero);
+    isocast_volume_release(v);
+}
+
+static void detached(const char *hdr_path, const char *data_file)
+{
+    char hdr[4400];
+    snprintf(hdr, sizeof hdr, "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n"
+             "data file: %s\n", data_file);
+    tu_write_file(hdr_path, hdr, strlen(hdr));
+}
+
+/* NRRD's semantics (any path) by default; ISOCAST_LOAD_CONFINE_DATA_FILES
+ * keeps data files inside the header's directory, symbolic links resolved. */
+static void test_nrrd_confine(void **state)
+{
+    const uint32_t dims[3] = {2, 2, 2};
+    const uint32_t C = ISOCAST_LOAD_CONFINE_DATA_FILES;
+    char cwd[4096], abs_name[4200];
+    size_t n;
+    unsigned char *data = make_samples(ISOCAST_SCALAR_U8, 0, dims, &n);
+    isocast_volume *v = NULL;
+    (void)state;
+    assert_non_null(getcwd(cwd, sizeof cwd));
+    mkdir("io_conf", 0777);
+    mkdir("io_conf/sub", 0777);
+    tu_write_file("io_conf_outside.raw", data, n);
+    tu_write_file("io_conf/sub/in.raw", data, n);
+    snprintf(abs_name, sizeof abs_name, "%s/io_conf_outside.raw", cwd);
+
+    detached("io_conf/abs.nhdr", abs_name);
+    load_ok("io_conf/abs.nhdr", 0);                       /* NRRD allows it */
+    assert_ok(isocast_volume_load_nrrd(&v, "io_conf/abs.nhdr"));
+    isocast_volume_release(v);
+    load_expect("io_conf/abs.nhdr", C, ISOCAST_ERR_IO, "absolute");
+
+    detached("io_conf/up.nhdr", "../io_conf_outside.raw");
+    load_ok("io_conf/up.nhdr", 0);
+    load_expect("io_conf/up.nhdr", C, ISOCAST_ERR_IO, "'..'");
+    detached("io_conf/up2.nhdr", "sub/../../io_conf_outside.raw");
+    load_expect("io_conf/up2.nhdr", C, ISOCAST_ERR_IO, "'..'");
+
+    unlink("io_conf/link.raw");
+    if (symlink(abs_name, "io_conf/link.raw") != 0) fail_msg("symlink: %s", strerror(errno));
+    detached("io_conf/link.nhdr", "link.raw");
+    load_ok("io_conf/link.nhdr", 0);
+    load_expect("io_conf/link.nhdr", C, ISOCAST_ERR_IO, "symbolic link");
+
+    /* inside: a subdirectory, and a link that stays inside */
+    detached("io_conf/in.nhdr", "sub/in.raw");
+    load_ok("io_conf/in.nhdr", C);
+    unlink("io_conf/inlink.raw");
+    if (symlink("sub/in.raw", "io_conf/inlink.raw") != 0) fail_msg("symlink: %s", strerror(errno));
+    detached("io_conf/inlink.nhdr", "inlink.raw");
+    load_ok("io_conf/inlink.nhdr", C);
+    /* a header in the working directory (no directory part) */
+    detached("io_conf_here.nhdr", "io_conf/sub/in.raw");
+    load_ok("io_conf_here.nhdr", C);
+    detached("io_conf_missing.nhdr", "io_conf/nothing.raw");
+    load_expect("io_conf_missing.nhdr", C, ISOCAST_ERR_IO, "nothing.raw");
+    free(data);
+}
+
+/* Control bytes of a header never reach a message raw. */
+static void expect_escaped(const char *header, isocast_status want, const char *substr)
+{
+    const char *msg;
+    size_t i;
+    nrrd_fail(header, eight, 8, want, substr);
+    msg = isocast_last_error_message();
+    for (i = 0; msg[i]; i++)
+        if ((unsigned char)msg[i] < 0x20 || (unsigned char)msg[i] >= 0x7f)
+            fail_msg("raw byte 0x%02x at %zu in '%s'", (unsigned char)msg[i], i, msg);
+}
+
+static void test_nrrd_messages_escaped(void **state)
+{
+    char longv[400];
+    (void)state;
+    expect_escaped("NRRD0004\ntype: \x1b[31mred\x07\ndimension: 3\nsizes: 2 2 2\n" HDR_TAIL,
+                   ISOCAST_ERR_FORMAT, "'\\x1b[31mred\\x07'");
+    expect_escaped("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: \x9b" "2J\n\n",
+                   ISOCAST_ERR_UNSUPPORTED, "'\\x9b2J'");
+    expect_escaped("NRRD0004\ntype: uchar\ndimension: 3\nbad\rline\x01\nsizes: 2 2 2\n" HDR_TAIL,
+                   ISOCAST_ERR_FORMAT, "bad\\x0dline\\x01");
+    expect_escaped("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n"
+                   "data file: io_\x1b]0;x\x07.raw\n\n", ISOCAST_ERR_IO, "io_\\x1b]0;x\\x07.raw");
+    /* long values are cut, and say so */
+    memset(longv, 'q', sizeof longv - 1);
+    longv[sizeof longv - 1] = '\0';
+    {
+        char header[600];
+        snprintf(header, sizeof header, "NRRD0004\ntype: %s\ndimension: 3\nsizes: 2 2 2\n" HDR_TAIL, longv);
+        expect_escaped(header, ISOCAST_ERR_FORMAT, "qqq...'");
+    }
+}
+
+/* gzip data: corrupt blocks are FORMAT and say so; concatenated members are one stream. */
+static void test_nrrd_gzip_members_and_corruption(void **state)
+{
+    const uint32_t dims[3] = {9, 5, 6};
+    const double one[3] = {1, 1, 1}, zero[3] = {0, 0, 0};
+    const char *hdr = "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 9 5 6\nencoding: gzip\nendian: big\n\n";
+    size_t n, za, zb;
+    unsigned char *data = make_samples(ISOCAST_SCALAR_U16, 1, dims, &n);
+    unsigned char *a = gzip_stored(data, 100, &za), *b = gzip_stored(data + 100, n - 100, &zb), *both;
+    isocast_volume *v = NULL;
+    (void)state;
+    both = malloc(za + zb);
+    assert_non_null(both);
+    memcpy(both, a, za);
+    memcpy(both + za, b, zb);
+    write_parts("io_members.nrrd", hdr, strlen(hdr), both, za + zb);
+    assert_ok(isocast_volume_load_nrrd(&v, "io_members.nrrd"));
+    check_volume(v, ISOCAST_SCALAR_U16, dims, one, zero);
+    isocast_volume_release(v);
+    /* the first member alone is short */
+    nrrd_fail(hdr, a, za, ISOCAST_ERR_FORMAT, "100 of 540");
+    /* a stored block whose NLEN does not match LEN: zlib's Z_DATA_ERROR */
+    both[10 + 3] ^= 0xff;
+    nrrd_fail(hdr, both, za + zb, ISOCAST_ERR_FORMAT, "corrupt");
+    free(both);
+    free(a);
+    free(b);
+    free(data);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -720,6 +848,12 @@ int main(void)
         cmocka_unit_test(test_nrrd_errors_unsupported),
         cmocka_unit_test(test_nrrd_errors_sizes),
         cmocka_unit_test(test_nrrd_errors_data),
+        cmocka_unit_test(test_nrrd_orientation),
+        cmocka_unit_test(test_info_format),
+        cmocka_unit_test(test_fifo_refused),
+        cmocka_unit_test(test_nrrd_confine),
+        cmocka_unit_test(test_nrrd_messages_escaped),
+        cmocka_unit_test(test_nrrd_gzip_members_and_corruption),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

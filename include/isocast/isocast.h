@@ -180,10 +180,84 @@ ISOCAST_API isocast_status isocast_volume_load_raw(isocast_volume **out, const i
 
 /* NRRD: attached (.nrrd) or detached header (.nhdr + data file), 3
  * dimensions, types uchar/ushort/short/float/double (and their aliases),
- * encodings raw and gzip, either endianness, spacings or space directions.
- * Errors: IO, FORMAT (bad header, size mismatch, truncated data),
- * UNSUPPORTED (encoding, type, dimension), OUT_OF_MEMORY.  Since 0.1.       */
+ * encodings raw and gzip, either endianness, spacings or space directions
+ * (geometry as described for isocast_volume_load below).  A detached data
+ * file may be any path (absolute, or relative to the header's directory);
+ * isocast_volume_load with ISOCAST_LOAD_CONFINE_DATA_FILES restricts it.
+ * Errors: IO (cannot open or read, not a regular file), FORMAT (bad header,
+ * sizes over the limits, size mismatch, truncated data), UNSUPPORTED
+ * (encoding, type, dimension), OUT_OF_MEMORY.  Since 0.1.                   */
 ISOCAST_API isocast_status isocast_volume_load_nrrd(isocast_volume **out, const char *path);
+
+/* ---- Volume files of any supported format (since 0.2) ----------------------
+ * isocast_volume_load reads NRRD, NIfTI-1 and MetaImage files, telling them
+ * apart by their content (magic bytes; the extension only breaks a tie):
+ *  - NRRD: as isocast_volume_load_nrrd.
+ *  - NIfTI-1 (.nii, .nii.gz, .hdr + .img; either byte order): datatypes u8,
+ *    i16, u16, f32, f64 as they are; i8 is read as i16 and i32/u32 as f64
+ *    (exact).  dim[0] is 3, or 4..7 with every extra dim 1.  scl_slope !=
+ *    0 (other than slope 1 with inter 0) is applied: the volume holds
+ *    slope * v + inter as f64 for i32/u32/f64 files, f32 otherwise.
+ *    Geometry from the sform (sform_code > 0), else the qform (qform_code >
+ *    0), else pixdim alone (origin 0).
+ *  - MetaImage (.mha, .mhd + data file): NDims 3, one channel, MET_UCHAR,
+ *    MET_USHORT, MET_SHORT, MET_FLOAT, MET_DOUBLE as they are, MET_CHAR as
+ *    i16, MET_INT/MET_UINT as f64; CompressedData (zlib or gzip); either
+ *    byte order; ElementDataFile LOCAL or a file relative to the header.
+ * Geometry: an axis-aligned file keeps its world coordinates exactly: an axis
+ * that runs along -world is reversed on reading (spacing stays positive, the
+ * origin moves to the other end; ISOCAST_VOLUME_AXES_FLIPPED).  A rotated,
+ * sheared or permuted grid keeps its samples in file order with the axis
+ * lengths as spacing and the file's origin (ISOCAST_VOLUME_ORIENTATION_DROPPED).
+ * Coordinates stay in the file's own space and units (NIfTI: RAS+, usually
+ * mm; MetaImage: as written, LPS for ITK).                                    */
+typedef enum isocast_file_format {
+    ISOCAST_FORMAT_AUTO      = 0,  /* load: tell from the file; info: not read from a file */
+    ISOCAST_FORMAT_NRRD      = 1,
+    ISOCAST_FORMAT_NIFTI     = 2,  /* NIfTI-1                                   */
+    ISOCAST_FORMAT_METAIMAGE = 3,
+    ISOCAST_FORMAT_RAW       = 4   /* info only: isocast_volume_load_raw         */
+} isocast_file_format;
+
+typedef enum isocast_load_flag {
+    /* Data files named by a header (NRRD "data file", MetaImage
+     * ElementDataFile) must lie inside the header's directory: no absolute
+     * names, no ".." components, and no symbolic link leading out of it
+     * (checked on the resolved path).  Refusals are ISOCAST_ERR_IO.          */
+    ISOCAST_LOAD_CONFINE_DATA_FILES = 1 << 0
+} isocast_load_flag;
+
+typedef struct isocast_load_desc {
+    size_t              size;        /* sizeof(isocast_load_desc)                */
+    isocast_file_format format;      /* 0: tell from the file                    */
+    uint32_t            flags;       /* isocast_load_flag bits; others must be 0 */
+    uint64_t            reserved[4]; /* must be zero                             */
+} isocast_load_desc;
+
+#ifdef __cplusplus
+#  define ISOCAST_LOAD_DESC_INIT ([] { isocast_load_desc init_ = {}; init_.size = sizeof init_; return init_; }())
+#else
+#  define ISOCAST_LOAD_DESC_INIT { .size = sizeof(isocast_load_desc) }
+#endif
+
+/* Bits of isocast_volume_info.flags: what loading did to fit the file into a
+ * volume.                                                                    */
+typedef enum isocast_volume_flag {
+    ISOCAST_VOLUME_ORIENTATION_DROPPED = 1 << 0, /* rotation/shear/permutation dropped */
+    ISOCAST_VOLUME_AXES_FLIPPED        = 1 << 1, /* an axis reversed to keep spacing > 0 */
+    ISOCAST_VOLUME_VALUES_SCALED       = 1 << 2, /* NIfTI scl_slope/scl_inter applied   */
+    ISOCAST_VOLUME_TYPE_CONVERTED      = 1 << 3  /* file type != volume type (i8, i32,
+                                                    u32, or scaled values)             */
+} isocast_volume_flag;
+
+/* desc may be NULL (tell the format, no flags).  Every file, header or data,
+ * must be a regular file (a FIFO or device is ISOCAST_ERR_IO, never read).
+ * Errors: IO, FORMAT (malformed or truncated file), UNSUPPORTED (a format,
+ * type, encoding or dimension isocast cannot hold, or a file no format
+ * recognises), INVALID_ARGUMENT (NULL, unknown format or flag, RAW),
+ * ABI_MISMATCH, OUT_OF_MEMORY.  Since 0.2.                                   */
+ISOCAST_API isocast_status isocast_volume_load(isocast_volume **out, const char *path,
+                                               const isocast_load_desc *desc);
 
 /* Built-in procedural volumes, deterministic for a given desc. */
 typedef enum isocast_generator {
@@ -233,6 +307,9 @@ typedef struct isocast_volume_info {
     uint64_t            sample_bytes;       /* memory held for the samples        */
     uint32_t            borrowed;           /* 1 if read in place from the caller */
     uint32_t            nonfinite_count;    /* NaN/Inf samples (saturating)       */
+    /* since 0.2 (check with ISOCAST_HAS_FIELD): */
+    uint32_t            flags;              /* isocast_volume_flag bits           */
+    isocast_file_format format;             /* the file it was read from; 0: none */
 } isocast_volume_info;
 
 #ifdef __cplusplus
