@@ -44,7 +44,8 @@ except ImportError:                                  # numpy is optional
 __version__ = "0.1.0"
 
 __all__ = [
-    "IsocastError", "Status", "ScalarType", "Endian", "Generator", "Param", "RenderMode",
+    "IsocastError", "Status", "ScalarType", "Endian", "FileFormat", "LoadFlag", "VolumeFlag",
+    "Generator", "Param", "RenderMode",
     "Schedule", "Curve", "Projection", "NormalMethod", "Accuracy", "IntersectMethod",
     "Precision", "FrameEvent", "Channel", "LightType", "Stage", "Light", "IsoSurface",
     "Volume", "Index", "Renderer", "FrameEventInfo", "VolumeInfo", "IndexInfo", "version",
@@ -81,6 +82,30 @@ class Endian(IntEnum):
     NATIVE = 0
     LITTLE = 1
     BIG = 2
+
+
+class FileFormat(IntEnum):
+    """isocast_file_format: what :meth:`Volume.load` reads (AUTO: tell from
+    the file); in :class:`VolumeInfo`, the file a volume came from (AUTO: none)."""
+    AUTO = 0
+    NRRD = 1
+    NIFTI = 2
+    METAIMAGE = 3
+    RAW = 4
+
+
+class LoadFlag(IntFlag):
+    """isocast_load_flag: options of :meth:`Volume.load`."""
+    CONFINE_DATA_FILES = 1 << 0
+
+
+class VolumeFlag(IntFlag):
+    """isocast_volume_flag: what loading did to fit a file into a volume
+    (:class:`VolumeInfo`'s ``flags``)."""
+    ORIENTATION_DROPPED = 1 << 0
+    AXES_FLIPPED = 1 << 1
+    VALUES_SCALED = 1 << 2
+    TYPE_CONVERTED = 1 << 3
 
 
 class Generator(IntEnum):
@@ -569,7 +594,7 @@ class Volume(_Handle):
     """A 3D scalar volume (isocast_volume): immutable, usable from any thread.
 
     Make one with :meth:`from_array`, :meth:`from_buffer`, :meth:`generate`,
-    :meth:`load_raw` or :meth:`load_nrrd`.
+    :meth:`load` (NRRD, NIfTI-1, MetaImage), :meth:`load_raw` or :meth:`load_nrrd`.
     """
     _ptr_type = _ffi.VolumeP
     _retain_fn = staticmethod(lib.isocast_volume_retain)
@@ -701,6 +726,18 @@ class Volume(_Handle):
         return cls(out)
 
     @classmethod
+    def load(cls, path, format=FileFormat.AUTO, confine_data_files=False):
+        """A NRRD, NIfTI-1 or MetaImage file, its format told from its content
+        (or given).  ``confine_data_files`` keeps the data files a header names
+        inside the header's directory (use it for files you did not make)."""
+        desc = _ffi.LoadDesc()
+        desc.format = _i32(format, "format")
+        desc.flags = int(LoadFlag.CONFINE_DATA_FILES) if confine_data_files else 0
+        out = _ffi.VolumeP()
+        lib.isocast_volume_load(byref(out), os.fsencode(path), byref(desc))
+        return cls(out)
+
+    @classmethod
     def load_nrrd(cls, path):
         """A .nrrd file or a .nhdr header with its data file."""
         out = _ffi.VolumeP()
@@ -713,6 +750,8 @@ class Volume(_Handle):
         lib.isocast_volume_get_info(self._ptr(), byref(s))
         d = _to_python(s)
         d["type"] = _enum(ScalarType, d["type"])
+        d["format"] = _enum(FileFormat, d["format"])
+        d["flags"] = VolumeFlag(d["flags"])
         return VolumeInfo(**d)
 
     def value(self, x, y, z):

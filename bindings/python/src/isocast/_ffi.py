@@ -105,7 +105,14 @@ class VolumeInfo(_Versioned):
                 ("spacing", Vec3f), ("origin", Vec3f), ("value_min", c_double),
                 ("value_max", c_double), ("suggested_isovalue", c_double),
                 ("sample_bytes", c_uint64), ("borrowed", c_uint32),
-                ("nonfinite_count", c_uint32)]
+                ("nonfinite_count", c_uint32),
+                # since 0.2
+                ("flags", c_uint32), ("format", c_int)]
+
+
+class LoadDesc(_Versioned):
+    _fields_ = [("size", c_size_t), ("format", c_int), ("flags", c_uint32),
+                ("reserved", c_uint64 * 4)]
 
 
 class IndexDesc(_Versioned):
@@ -185,6 +192,7 @@ NULL_FRAME_FN = FRAME_FN()
 STRUCTS = {
     "isocast_vec3f": Vec3f, "isocast_volume_desc": VolumeDesc,
     "isocast_raw_desc": RawDesc, "isocast_generator_desc": GeneratorDesc,
+    "isocast_load_desc": LoadDesc,
     "isocast_volume_info": VolumeInfo, "isocast_index_desc": IndexDesc,
     "isocast_index_info": IndexInfo, "isocast_light": Light,
     "isocast_isosurface": IsoSurface, "isocast_frame_plan": FramePlan,
@@ -262,6 +270,7 @@ PROTOTYPES = [
     ("isocast_volume_release", [VolumeP], None, False),
     ("isocast_volume_load_raw", [POINTER(VolumeP), POINTER(RawDesc)], _ST, True),
     ("isocast_volume_load_nrrd", [POINTER(VolumeP), c_char_p], _ST, True),
+    ("isocast_volume_load", [POINTER(VolumeP), c_char_p, POINTER(LoadDesc)], _ST, True),
     ("isocast_volume_generate", [POINTER(VolumeP), POINTER(GeneratorDesc)], _ST, True),
     ("isocast_volume_get_info", [VolumeP, POINTER(VolumeInfo)], _ST, True),
     ("isocast_volume_get_value", [VolumeP, c_uint32, c_uint32, c_uint32, POINTER(c_double)],

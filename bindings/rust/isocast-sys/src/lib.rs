@@ -107,6 +107,33 @@ pub struct isocast_raw_desc {
     pub reserved: [u64; 4],
 }
 
+// ---- Volume files of any supported format (since 0.2) -------------------------
+pub type isocast_file_format = c_int;
+pub const ISOCAST_FORMAT_AUTO: isocast_file_format = 0;
+pub const ISOCAST_FORMAT_NRRD: isocast_file_format = 1;
+pub const ISOCAST_FORMAT_NIFTI: isocast_file_format = 2;
+pub const ISOCAST_FORMAT_METAIMAGE: isocast_file_format = 3;
+pub const ISOCAST_FORMAT_RAW: isocast_file_format = 4;
+
+pub type isocast_load_flag = c_int;
+pub const ISOCAST_LOAD_CONFINE_DATA_FILES: isocast_load_flag = 1 << 0;
+
+/// Set `size` to `size_of::<isocast_load_desc>()` (`ISOCAST_LOAD_DESC_INIT`).
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct isocast_load_desc {
+    pub size: usize,
+    pub format: isocast_file_format,
+    pub flags: u32,
+    pub reserved: [u64; 4],
+}
+
+pub type isocast_volume_flag = c_int;
+pub const ISOCAST_VOLUME_ORIENTATION_DROPPED: isocast_volume_flag = 1 << 0;
+pub const ISOCAST_VOLUME_AXES_FLIPPED: isocast_volume_flag = 1 << 1;
+pub const ISOCAST_VOLUME_VALUES_SCALED: isocast_volume_flag = 1 << 2;
+pub const ISOCAST_VOLUME_TYPE_CONVERTED: isocast_volume_flag = 1 << 3;
+
 pub type isocast_generator = c_int;
 pub const ISOCAST_GEN_MARSCHNER_LOBB: isocast_generator = 1;
 pub const ISOCAST_GEN_SPHERE: isocast_generator = 2;
@@ -145,6 +172,9 @@ pub struct isocast_volume_info {
     pub sample_bytes: u64,
     pub borrowed: u32,
     pub nonfinite_count: u32,
+    /// Since 0.2.
+    pub flags: u32,
+    pub format: isocast_file_format,
 }
 
 // ---- Index ----------------------------------------------------------------------
@@ -415,6 +445,11 @@ extern "C" {
     pub fn isocast_volume_release(volume: *mut isocast_volume);
     pub fn isocast_volume_load_raw(out: *mut *mut isocast_volume, desc: *const isocast_raw_desc) -> isocast_status;
     pub fn isocast_volume_load_nrrd(out: *mut *mut isocast_volume, path: *const c_char) -> isocast_status;
+    pub fn isocast_volume_load(
+        out: *mut *mut isocast_volume,
+        path: *const c_char,
+        desc: *const isocast_load_desc,
+    ) -> isocast_status;
     pub fn isocast_volume_generate(
         out: *mut *mut isocast_volume,
         desc: *const isocast_generator_desc,

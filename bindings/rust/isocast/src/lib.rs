@@ -42,6 +42,9 @@ use std::sync::Arc;
 
 pub use isocast_sys as sys;
 
+mod formats;
+pub use formats::{FileFormat, FileInfo, LoadOptions, VolumeFlags};
+
 // ===================================================================== errors ==
 
 /// A failed call: the C status code, its name (`"ISOCAST_ERR_IO"`) and the

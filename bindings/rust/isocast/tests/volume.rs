@@ -375,6 +375,15 @@ fn safe_enums_cover_the_raw_constants() {
             "isocast_channel" => Channel::from_raw(v).is_some(),
             "isocast_light_type" => LightType::from_raw(v).is_some(),
             "isocast_stage" => Stage::from_raw(v).is_some(),
+            "isocast_file_format" => v == sys::ISOCAST_FORMAT_AUTO || FileFormat::from_raw(v).is_some(),
+            "isocast_load_flag" => v == sys::ISOCAST_LOAD_CONFINE_DATA_FILES, // LoadOptions::confine_data_files
+            "isocast_volume_flag" => [
+                VolumeFlags::ORIENTATION_DROPPED,
+                VolumeFlags::AXES_FLIPPED,
+                VolumeFlags::VALUES_SCALED,
+                VolumeFlags::TYPE_CONVERTED,
+            ]
+            .contains(&VolumeFlags(v as u32)),
             "isocast_frame_event" => true, // handled inside the callback trampoline
             "isocast_status" => {
                 v == 0 || (Error { code: v, name: String::new(), message: String::new() }).kind() != ErrorKind::Other
