@@ -68,11 +68,12 @@ static const char *name_of(const name_value *t, int value)
 }
 
 /* ==== Options ================================================================ */
-enum input_kind { IN_NONE, IN_RAW, IN_NRRD, IN_GEN };
+enum input_kind { IN_NONE, IN_RAW, IN_NRRD, IN_GEN, IN_FILE };
 
 typedef struct options {
     enum input_kind input;
-    const char *path;                       /* --raw / --nrrd */
+    const char *path;                       /* --raw / --nrrd / --input */
+    int allow_any_data_file;                /* --allow-any-data-file */
     int gen;                                /* --gen: isocast_generator */
     uint32_t dims[3];  int has_dims;
     uint32_t gen_size;                      /* --gen-size: cube edge, 0 unset */
@@ -230,13 +231,15 @@ typedef int (*parse_fn)(options *o, const char *arg);
 static int set_input(options *o, enum input_kind kind, const char *opt)
 {
     if (o->input != IN_NONE && o->input != kind)
-        return usage_error("%s: give only one of --raw, --nrrd and --gen", opt);
+        return usage_error("%s: give only one of --input, --raw, --nrrd and --gen", opt);
     o->input = kind;
     return 0;
 }
 
 static int opt_raw(options *o, const char *a)  { o->path = a; return set_input(o, IN_RAW, "--raw"); }
 static int opt_nrrd(options *o, const char *a) { o->path = a; return set_input(o, IN_NRRD, "--nrrd"); }
+static int opt_input(options *o, const char *a) { o->path = a; return set_input(o, IN_FILE, "--input"); }
+static int opt_any_data_file(options *o, const char *a) { (void)a; o->allow_any_data_file = 1; return 0; }
 static int opt_gen(options *o, const char *a)
 {
     if (set_input(o, IN_GEN, "--gen") != 0) return -1;
@@ -379,7 +382,10 @@ typedef struct option_def {
 } option_def;
 
 static const option_def option_table[] = {
-    {NULL, 0, NULL, NULL, NULL, "Input (exactly one of --raw, --nrrd, --gen)"},
+    {NULL, 0, NULL, NULL, NULL, "Input (exactly one of --input, --raw, --nrrd, --gen)"},
+    {"input", 'i', "PATH", opt_input, NULL, "NRRD, NIfTI-1 or MetaImage file, told apart by its content"},
+    {"allow-any-data-file", 0, NULL, opt_any_data_file, NULL,
+     "let a header name data files outside its directory (--input, --nrrd)"},
     {"raw", 0, "PATH", opt_raw, NULL, "headerless samples, x fastest (needs --dims, --type)"},
     {"dims", 0, "X,Y,Z", opt_dims, NULL, "samples per axis (--raw; or the --gen volume)"},
     {"type", 0, "TYPE", opt_type, type_names, "sample type of --raw"},
@@ -435,7 +441,7 @@ static const option_def option_table[] = {
 static void print_help(void)
 {
     size_t i;
-    printf("Usage: " PROG " (--gen NAME | --raw PATH --dims X,Y,Z --type T | --nrrd PATH) [options]\n"
+    printf("Usage: " PROG " (--input PATH | --gen NAME | --raw PATH --dims X,Y,Z --type T | --nrrd PATH) [options]\n"
            "Renders the isosurface of a 3D scalar volume with libisocast %s.\n"
            "Options take their value as the next word or after '='.\n",
            isocast_version_string());
@@ -460,7 +466,8 @@ static void print_help(void)
     printf("\nExamples:\n"
            "  " PROG " --gen ml --gen-size 128 -o ml.png\n"
            "  " PROG " --raw head.raw --dims 256,256,113 --type u16 --endian big --iso 1200\n"
-           "  " PROG " --nrrd foot.nrrd --view 45,120,close --json --repeat 10\n");
+           "  " PROG " --nrrd foot.nrrd --view 45,120,close --json --repeat 10\n"
+           "  " PROG " --input mni152.nii.gz --iso 40 --view 70,20 --zoom 1.6\n");
 }
 
 /* Returns 0 to run, 1 when --help/--version was handled, -1 on a usage error. */
@@ -507,15 +514,17 @@ static int parse_args(int argc, char **argv, options *o)
 static int check_options(const options *o)
 {
     int explicit_camera = o->has_eye || o->has_target;
-    if (o->input == IN_NONE) return usage_error("no input: give --gen, --raw or --nrrd");
+    if (o->input == IN_NONE) return usage_error("no input: give --input, --gen, --raw or --nrrd");
     if (o->input == IN_RAW && (!o->has_dims || !o->type))
         return usage_error("--raw needs --dims X,Y,Z and --type");
     if (o->input != IN_RAW && (o->type || o->has_endian || o->has_offset || o->has_spacing))
         return usage_error("--type, --endian, --offset and --spacing apply to --raw only");
     if (o->input != IN_GEN && (o->gen_size || o->gen_type || o->has_seed || o->has_gen_params))
         return usage_error("--gen-size, --gen-type, --seed and --gen-params apply to --gen only");
-    if (o->input == IN_NRRD && o->has_dims)
-        return usage_error("--dims does not apply to --nrrd (the header has them)");
+    if ((o->input == IN_NRRD || o->input == IN_FILE) && o->has_dims)
+        return usage_error("--dims does not apply to --input and --nrrd (the header has them)");
+    if (o->allow_any_data_file && o->input != IN_NRRD && o->input != IN_FILE)
+        return usage_error("--allow-any-data-file applies to --input and --nrrd only");
     if (o->gen_size && o->has_dims) return usage_error("give --gen-size or --dims, not both");
     if (explicit_camera && (o->has_view || o->has_zoom))
         return usage_error("--eye/--target and --view/--zoom are exclusive");
@@ -567,7 +576,14 @@ static isocast_status load_volume(const options *o, isocast_volume **out)
         }
         return isocast_volume_load_raw(out, &d);
     }
-    if (o->input == IN_NRRD) return isocast_volume_load_nrrd(out, o->path);
+    if (o->input == IN_NRRD || o->input == IN_FILE) {
+        /* Files may come from anywhere: data files stay next to their header
+         * unless told otherwise. */
+        isocast_load_desc d = ISOCAST_LOAD_DESC_INIT;
+        d.format = o->input == IN_NRRD ? ISOCAST_FORMAT_NRRD : ISOCAST_FORMAT_AUTO;
+        d.flags = o->allow_any_data_file ? 0u : (uint32_t)ISOCAST_LOAD_CONFINE_DATA_FILES;
+        return isocast_volume_load(out, o->path, &d);
+    }
     {
         isocast_generator_desc d = ISOCAST_GENERATOR_DESC_INIT;
         int a;
@@ -674,6 +690,9 @@ static int run(const options *o, result *res)
     res->load_ms = now_ms() - t0;
     res->vinfo.size = sizeof res->vinfo;
     if (failed(isocast_volume_get_info(res->volume, &res->vinfo), "volume info")) return 1;
+    if (res->vinfo.flags & ISOCAST_VOLUME_ORIENTATION_DROPPED)
+        fprintf(stderr, PROG ": note: %s is not axis-aligned: its rotation was dropped (samples in file "
+                "order)\n", o->path);
 
     idesc.block_size = (uint32_t)o->block;
     idesc.num_threads = (uint32_t)o->threads;
@@ -796,8 +815,11 @@ static int report_json(const options *o, const result *res)
     printf("{\"isocast_version\": ");
     json_str(isocast_version_string());
     printf(",\n \"input\": {\"kind\": \"%s\", \"name\": ",
-           o->input == IN_GEN ? "generator" : o->input == IN_RAW ? "raw" : "nrrd");
+           o->input == IN_GEN ? "generator" : o->input == IN_RAW ? "raw"
+           : v->format == ISOCAST_FORMAT_NIFTI ? "nifti" : v->format == ISOCAST_FORMAT_METAIMAGE ? "metaimage"
+           : "nrrd");
     json_str(name);
+    printf(", \"flags\": %u", (unsigned)v->flags);
     printf("},\n \"volume\": {\"dims\": [%u, %u, %u], \"type\": \"%s\", \"spacing\": [",
            (unsigned)v->dims[0], (unsigned)v->dims[1], (unsigned)v->dims[2], name_of(type_names, (int)v->type));
     json_num(v->spacing.x); printf(", "); json_num(v->spacing.y); printf(", "); json_num(v->spacing.z);

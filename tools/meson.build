@@ -16,3 +16,11 @@ test('render-json', isocast_render, suite: 'tools',
 test('render-help', isocast_render, args: ['--help'], suite: 'tools')
 test('render-bad-option', isocast_render, args: ['--no-such-option'], suite: 'tools',
   should_fail: true)
+# --input (NIfTI-1, MetaImage, NRRD told apart by content) and the data-file
+# confinement, with files the script writes itself.
+cli_py = find_program('python3', required: false)
+if cli_py.found()
+  test('render-input', cli_py, suite: 'tools',
+    args: [files('../tests/cli_input_test.py'), isocast_render.full_path(), out / 'cli-input'],
+    depends: isocast_render)
+endif
