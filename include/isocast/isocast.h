@@ -174,8 +174,8 @@ typedef struct isocast_raw_desc {
 #  define ISOCAST_RAW_DESC_INIT { .size = sizeof(isocast_raw_desc) }
 #endif
 
-/* Errors: IO (cannot open/read), FORMAT (file too short), INVALID_ARGUMENT,
- * UNSUPPORTED, OUT_OF_MEMORY.  Since 0.1.                                    */
+/* Errors: IO (cannot open/read, not a regular file), FORMAT (file too short),
+ * INVALID_ARGUMENT, UNSUPPORTED, OUT_OF_MEMORY.  Since 0.1.                  */
 ISOCAST_API isocast_status isocast_volume_load_raw(isocast_volume **out, const isocast_raw_desc *desc);
 
 /* NRRD: attached (.nrrd) or detached header (.nhdr + data file), 3
