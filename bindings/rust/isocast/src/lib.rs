@@ -54,6 +54,9 @@ pub use renderer::Renderer;
 pub use scene::{FramePlan, IsoSurface, Light};
 pub use volume::{GeneratorDesc, Grid, RawDesc, Scalar, Volume, VolumeInfo};
 
+mod formats;
+pub use formats::{FileFormat, FileInfo, LoadOptions, VolumeFlags};
+
 use std::ffi::CStr;
 
 /// The runtime library version, `MAJOR * 10000 + MINOR * 100 + PATCH`.
