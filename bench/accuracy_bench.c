@@ -31,13 +31,12 @@
  *            at the reference hits against the closed form's true normal and
  *            against the trilinear gradient.
  *
- * Outputs: a markdown report (stdout and --markdown FILE), --json FILE and
- * --plot FILE.png (p99 |dt| against ms per frame, log-log, one point per
- * level and dataset, the fast level labelled with its miss rate).
+ * Outputs: a markdown report (stdout and --markdown FILE) and --json FILE,
+ * from which bench/plot.py draws the figure (p99 |dt| against ms per frame,
+ * log-log, one point per level and dataset, the fast level labelled with its
+ * miss rate).
  * Exit status: 0 success, 1 failure, 2 bad usage.                          */
 #include "isocast_internal.h"
-
-#include "plot.h"
 
 #include <pthread.h>
 #include <stdarg.h>
@@ -83,7 +82,7 @@ typedef struct options {
     const char *only;
     const char *scan, *scan_name;
     double scan_iso; int has_scan_iso;
-    const char *markdown, *json, *plot;
+    const char *markdown, *json;
 } options;
 
 static void usage(FILE *f)
@@ -104,7 +103,7 @@ static void usage(FILE *f)
         "  --scan-name NAME   its label in the report\n"
         "  --markdown FILE    the report (it also goes to stdout)\n"
         "  --json FILE        every number\n"
-        "  --plot FILE        PNG: p99 |dt| against ms per frame\n"
+        "                     (python3 bench/plot.py FILE FIGURE.png draws p99 |dt| against ms per frame)\n"
         "  --help\n");
 }
 
@@ -149,7 +148,6 @@ static int parse_options(int argc, char **argv, options *o)
         else if (!strcmp(a, "--scan-name")) { NEEDV(); o->scan_name = v; }
         else if (!strcmp(a, "--markdown")) { NEEDV(); o->markdown = v; }
         else if (!strcmp(a, "--json")) { NEEDV(); o->json = v; }
-        else if (!strcmp(a, "--plot")) { NEEDV(); o->plot = v; }
         else { fprintf(stderr, PROG ": unknown option %s\n", a); usage(stderr); return 2; }
         continue;
     bad:
@@ -1001,42 +999,6 @@ static void write_json(const char *path, const options *o, const dataset *ds, co
     if (fclose(f) != 0) { fprintf(stderr, PROG ": cannot write %s\n", path); exit(1); }
 }
 
-/* Two panels, p99 |dt| (log) against ms per frame (log): primary rays and
- * grazing rays; one point per level (float) and dataset, the fast level
- * labelled with its miss rate on that ray set. */
-static void write_plot(const char *path, const dataset *ds, const ds_result *dr, int nds, const options *o)
-{
-    static const int lv_conf[3] = {1, 4, 6};
-    plot *pl[2];
-    int k, lv, panel;
-    for (panel = 0; panel < 2; panel++) {
-        char title[200];
-        snprintf(title, sizeof title, "%s rays: fast -> balanced -> exact (float), %dx%d, %d threads",
-                 panel ? "Grazing" : "Primary", o->image, o->image, o->threads);
-        pl[panel] = plot_new(960, 560, title, "ms per frame (median)", "p99 |dt|, voxels (vs exact double)", 1);
-        if (!pl[panel]) { fprintf(stderr, PROG ": plot_new failed\n"); exit(1); }
-        plot_set_logx(pl[panel], 1);
-        for (k = 0; k < nds; k++) {
-            double xs[3], ys[3], miss;
-            char lab[64];
-            for (lv = 0; lv < 3; lv++) {
-                const result *r = &dr[k].r[lv_conf[lv]];
-                xs[lv] = r->ms_med;
-                ys[lv] = panel ? r->g_p99 : r->dt_p99;
-                if (!(ys[lv] > 0.0)) ys[lv] = 1e-12;   /* exact agreement: drawn at the floor */
-            }
-            if (plot_series(pl[panel], ds[k].name, plot_color(k), 3, xs, ys, PLOT_LINES_MARKERS) != 0) exit(1);
-            miss = panel ? dr[k].r[1].g_miss_pct : dr[k].r[1].miss_pct;
-            if (miss == 0.0) snprintf(lab, sizeof lab, "miss 0%%");
-            else snprintf(lab, sizeof lab, "miss %.2g%%", miss);
-            plot_label_point(pl[panel], xs[0], ys[0], lab);
-        }
-    }
-    if (plot_write_png_stack(pl, 2, path) != 0) { fprintf(stderr, PROG ": cannot write %s\n", path); exit(1); }
-    plot_free(pl[0]);
-    plot_free(pl[1]);
-}
-
 /* The 1-minute load average (the machine's other work during the run). */
 static double load_average(void)
 {
@@ -1113,7 +1075,6 @@ int main(int argc, char **argv)
     out("\n## Per dataset\n");
     for (k = 0; k < nds; k++) report_dataset(&ds[k], &dr[k], &o);
     if (o.json) write_json(o.json, &o, ds, dr, nds, cpu, argc, argv, load0, load1);
-    if (o.plot) write_plot(o.plot, ds, dr, nds, &o);
     if (md_file && fclose(md_file) != 0) { fprintf(stderr, PROG ": cannot write %s\n", o.markdown); return 1; }
     for (k = 0; k < nds; k++) isocast_volume_release(ds[k].v);
     free(dr);

@@ -12,16 +12,15 @@
  * Every time is the median of --repeat frames after one warm-up frame; the
  * frame time is the library's time_total_ms (render() to the DONE event).
  * The report goes to stdout as markdown (and to --markdown FILE), every
- * number to --json FILE, the k sweep plot to --plot FILE.png.  Progress goes
- * to stderr.  Only the public API (isocast/isocast.h) is used.
+ * number to --json FILE; bench/plot.py draws the k sweep figure from that
+ * JSON.  Progress goes to stderr.  Only the public API (isocast/isocast.h) is
+ * used.
  *
  * Exit status: 0 success (and --help), 1 a library call or an output failed,
  * 2 bad usage. */
 #include <isocast/isocast.h>
 
 #include "benchutil.h"
-
-#include "plot.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -57,7 +56,7 @@ typedef struct options {
     double iso;  int has_iso;
     int sweep, kmax, kstep;
     float sweep_phi, sweep_theta, sweep_zoom;
-    const char *markdown, *plot, *json;
+    const char *markdown, *json;
 } options;
 
 static void usage(FILE *f)
@@ -83,7 +82,7 @@ static void usage(FILE *f)
         "  --sweep-view P,T,Z  sweep view: phi, theta (degrees), zoom or far|close (default 45,22.5,far)\n"
         "  --markdown FILE     write the report (markdown tables) to FILE too\n"
         "  --json FILE         write every number as JSON\n"
-        "  --plot FILE.png     write the k sweep plot (needs --sweep)\n"
+        "                      (python3 bench/plot.py FILE FIGURE.png draws the k sweep)\n"
         "  -h, --help          this text\n");
 }
 
@@ -137,7 +136,7 @@ static int parse_options(int argc, char **argv, options *o)
             static const char *const known[] = {"--dataset", "--size", "--seed", "--iso", "--block", "--image",
                                                 "--threads", "--views", "--repeat", "--k", "--packet",
                                                 "--adaptive", "--kmax", "--kstep", "--sweep-view", "--markdown",
-                                                "--json", "--plot", "--sweep", NULL};
+                                                "--json", "--sweep", NULL};
             const char *const *kn;
             for (kn = known; *kn && strcmp(*kn, name) != 0; kn++) {}
             if (!*kn) return bench_usage_error("unknown option '%s'", name);
@@ -196,13 +195,10 @@ static int parse_options(int argc, char **argv, options *o)
             o->markdown = val;
         } else if (!strcmp(name, "--json")) {
             o->json = val;
-        } else if (!strcmp(name, "--plot")) {
-            o->plot = val;
         } else {
             return bench_usage_error("unknown option '%s'", name);
         }
     }
-    if (o->plot && !o->sweep) return bench_usage_error("--plot draws the k sweep: add --sweep");
     return 0;
 }
 
@@ -451,59 +447,6 @@ static void json_iso(FILE *f, const iso_run *u)
 typedef struct sweep_point { run u; } sweep_point;
 
 static double spread(const run *u) { return u->med_total > 0 ? (u->max_total - u->min_total) / u->med_total : 0.0; }
-
-static int write_sweep_plot(const options *o, const sweep_point *sw, int ns, int best, const view *sv)
-{
-    double *ks = (double *)malloc((size_t)ns * 8 * sizeof *ks);
-    double *p1, *p2, *tot, *res, *mpart, *mfull, *mall;
-    char title[160], lab[64];
-    plot *pt = NULL, *pr = NULL;
-    plot *stack[2];
-    int i, rc = -1;
-    if (!ks) return -1;
-    p1 = ks + ns; p2 = p1 + ns; tot = p2 + ns; res = tot + ns; mpart = res + ns; mfull = mpart + ns; mall = mfull + ns;
-    for (i = 0; i < ns; i++) {
-        const run *u = &sw[i].u;
-        double rays = (double)u->st.rays_cast;
-        ks[i] = u->k;
-        p1[i] = u->med_phase1;
-        p2[i] = u->med_phase2;
-        tot[i] = u->med_total;
-        res[i] = u->k ? bench_pct((double)u->st.resumed, rays) : NAN;
-        mpart[i] = u->k ? bench_pct((double)u->st.miss_after_partial, rays) : NAN;
-        mfull[i] = u->k ? bench_pct((double)u->st.miss_after_full, rays) : NAN;
-        mall[i] = bench_pct((double)u->st.misses, rays);
-    }
-    snprintf(title, sizeof title, "Time vs k: %s %d^3, %d^2, %s, %d thread%s", o->dataset, o->size, o->image,
-             sv->name, o->threads, o->threads == 1 ? "" : "s");
-    pt = plot_new(1000, 560, title, "k = list bound per packet (k = 0: standard mode)", "ms per frame (median)", 0);
-    pr = plot_new(1000, 460, "Rays vs k (Fig. 4, 5)", "k = list bound per packet (k = 0: standard mode)",
-                  "% of rays cast", 0);
-    if (!pt || !pr) goto done;
-    plot_set_yrange(pt, 0.0, NAN);
-    plot_set_yrange(pr, 0.0, NAN);
-    plot_set_xrange(pt, 0.0, NAN);
-    plot_set_xrange(pr, 0.0, NAN);
-    if (plot_series(pt, "total", plot_color(2), (size_t)ns, ks, tot, PLOT_LINES_MARKERS) ||
-        plot_series(pt, "Phase II (ray casting)", plot_color(1), (size_t)ns, ks, p2, PLOT_LINES_MARKERS) ||
-        plot_series(pt, "Phase I (lists)", plot_color(0), (size_t)ns, ks, p1, PLOT_LINES_MARKERS))
-        goto done;
-    snprintf(lab, sizeof lab, "best k=%d: %.1f ms", sw[best].u.k, sw[best].u.med_total);
-    if (plot_label_point(pt, ks[best], tot[best], lab)) goto done;
-    if (plot_series(pr, "resumed (full list, no hit)", plot_color(3), (size_t)ns, ks, res, PLOT_LINES_MARKERS) ||
-        plot_series(pr, "miss after partial list", plot_color(4), (size_t)ns, ks, mpart, PLOT_LINES_MARKERS) ||
-        plot_series(pr, "miss after full list + resume", plot_color(5), (size_t)ns, ks, mfull, PLOT_LINES_MARKERS) ||
-        plot_series(pr, "all misses (k=0: standard)", plot_color(7), (size_t)ns, ks, mall, PLOT_LINES))
-        goto done;
-    stack[0] = pt;
-    stack[1] = pr;
-    rc = plot_write_png_stack(stack, 2, o->plot);
-done:
-    plot_free(pt);
-    plot_free(pr);
-    free(ks);
-    return rc;
-}
 
 int main(int argc, char **argv)
 {
@@ -786,11 +729,6 @@ int main(int argc, char **argv)
     }
     if (bench_md && fclose(bench_md) != 0) { fprintf(stderr, PROG ": error writing %s\n", o.markdown); return 1; }
     bench_md = NULL;
-
-    if (o.plot) {
-        if (write_sweep_plot(&o, sw, ns, best, &sv) != 0) return 1;
-        fprintf(stderr, PROG ": wrote %s\n", o.plot);
-    }
 
     /* ---- JSON ---- */
     if (o.json) {

@@ -1,8 +1,4 @@
 # Benchmarks, linked against the shared library exactly as a user would.
-# plot.c (a tiny PNG line/scatter plotter) is shared by the benchmark programs.
-bench_plot = static_library('isocast_bench_plot', 'plot.c',
-  dependencies: [png_dep, m_dep],
-  install: false)
 
 # benchutil.c: the infrastructure the benchmark programs share (option parsing,
 # timing, medians, markdown tables, JSON helpers, the machine description).
@@ -11,18 +7,18 @@ bench_util = static_library('isocast_bench_util', 'benchutil.c',
   install: false)
 
 isocast_bench_hybrid = executable('isocast-bench-hybrid', 'hybrid_bench.c',
-  link_with: [bench_plot, bench_util],
-  dependencies: [isocast_dep, png_dep, m_dep])
+  link_with: bench_util,
+  dependencies: [isocast_dep, m_dep])
 
 # Benchmarks are run by hand (see docs/bench/); the one smoke test below only
-# proves that the program runs end to end and writes its three outputs.
+# proves that the program runs end to end and writes its outputs (the figure:
+# bench-hybrid-plot below).
 bench_out = meson.current_build_dir()
 test('bench-hybrid-smoke', isocast_bench_hybrid, suite: 'bench', timeout: 120,
   args: ['--dataset', 'ml', '--size', '32', '--image', '64', '--repeat', '1', '--views', 'far',
          '--sweep', '--kmax', '4',
          '--json', bench_out / 'bench-hybrid-smoke.json',
-         '--markdown', bench_out / 'bench-hybrid-smoke.md',
-         '--plot', bench_out / 'bench-hybrid-smoke.png'])
+         '--markdown', bench_out / 'bench-hybrid-smoke.md'])
 
 # Thread scaling per scheduler (the paper's section 6.6, Tables 10 and 11).
 isocast_bench_scaling = executable('isocast-bench-scaling', 'scaling_bench.c',
@@ -39,14 +35,28 @@ test('bench-scaling-smoke', isocast_bench_scaling, suite: 'bench', timeout: 120,
 # level and precision (docs/accuracy.md).  White box: it links the static copy
 # of the sources to re-trace each pixel in double through the internal tracer.
 isocast_bench_accuracy = executable('isocast-bench-accuracy', 'accuracy_bench.c',
-  link_with: bench_plot,
-  dependencies: [isocast_internal_dep, png_dep, m_dep, threads_dep])
+  dependencies: [isocast_internal_dep, m_dep, threads_dep])
 test('bench-accuracy-smoke', isocast_bench_accuracy, suite: 'bench', timeout: 120,
   args: ['--quick', '--only', 'ml41,sphere41', '--image', '48', '--repeat', '1', '--grazing', '50',
          '--threads', '1',
          '--json', bench_out / 'bench-accuracy-smoke.json',
-         '--markdown', bench_out / 'bench-accuracy-smoke.md',
-         '--plot', bench_out / 'bench-accuracy-smoke.png'])
+         '--markdown', bench_out / 'bench-accuracy-smoke.md'])
+
+# bench/plot.py draws the figures of the two benchmarks above from their JSON
+# with matplotlib, and --check reads them back against the JSON.  Meson has no
+# test-on-test dependency: priority -100 starts these after every other test
+# and is_parallel: false waits until all of those have finished, so they read
+# the JSON that the smoke tests above have just written.  Without matplotlib
+# plot.py exits 77 (SKIP), or fails when ISOCAST_REQUIRE_ALL=1 (as in CI).
+bench_python = find_program('python3', required: false)
+if bench_python.found()
+  foreach b : ['hybrid', 'accuracy']
+    test('bench-' + b + '-plot', bench_python, suite: 'bench', timeout: 120,
+      args: [files('plot.py'), bench_out / 'bench-' + b + '-smoke.json', bench_out / 'bench-' + b + '-smoke.png',
+             '--check'],
+      priority: -100, is_parallel: false)
+  endforeach
+endif
 
 # isocast-bench-layout: borrowed arrays read in the caller's linear layout
 # against the library's 4^3 bricks (docs/performance.md, "Sample layout").
