@@ -1,545 +1,105 @@
 /* isocast_render.c - isocast-render, the command-line front end of libisocast:
  * load or generate a volume, build its index, render one or more frames and
- * write the image, the depth and the statistics.  `isocast-render --help`
- * lists the options.
+ * write the image, the other channels and the statistics.
+ * `isocast-render --help` lists the options.
  *
- * Shape: an option table (name, argument, parse function, help) drives both
- * the parser and --help; name tables map words to enum values, so a new
- * render mode or generator is one line.  Then load_volume(),
- * setup_renderer(), run() and report_text() / report_json().  Only the
- * public API (isocast/isocast.h) is used.
+ * Shape: the options shared with isocast-viewer are in tool_options.c and
+ * applied by tool_scene.c; this file adds the outputs and reports: run(),
+ * write_outputs() (all or nothing, tool_outputs.c) and report_text() /
+ * report_json().  Only the public API (isocast/isocast.h) is used.
  *
- * Exit status: 0 success (and --help), 1 a library call failed, 2 bad usage. */
-#include <isocast/isocast.h>
+ * Exit status: 0 success (and --help), 1 a library call or an output failed,
+ * 2 bad usage. */
+#include "tool_options.h"
+#include "tool_outputs.h"
+#include "tool_png.h"
+#include "tool_scene.h"
 
-#include <errno.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #define PROG "isocast-render"
-#define EXIT_USAGE 2
+#define failed tool_failed
 
-/* ==== Word <-> enum tables (NULL-terminated) ============================== */
-typedef struct name_value { const char *name; int value; } name_value;
-
-static const name_value type_names[] = {
-    {"u8", ISOCAST_SCALAR_U8}, {"u16", ISOCAST_SCALAR_U16}, {"i16", ISOCAST_SCALAR_I16},
-    {"f32", ISOCAST_SCALAR_F32}, {"f64", ISOCAST_SCALAR_F64}, {NULL, 0}};
-static const name_value endian_names[] = {
-    {"little", ISOCAST_ENDIAN_LITTLE}, {"big", ISOCAST_ENDIAN_BIG}, {NULL, 0}};
-static const name_value gen_names[] = {
-    {"ml", ISOCAST_GEN_MARSCHNER_LOBB}, {"sphere", ISOCAST_GEN_SPHERE},
-    {"torus", ISOCAST_GEN_TORUS}, {"nested", ISOCAST_GEN_NESTED_SPHERES},
-    {"turbulence", ISOCAST_GEN_TURBULENCE}, {"phantom", ISOCAST_GEN_HEAD_PHANTOM}, {NULL, 0}};
-static const name_value normal_names[] = {
-    {"central", ISOCAST_NORMAL_CENTRAL}, {"forward", ISOCAST_NORMAL_FORWARD},
-    {"analytic", ISOCAST_NORMAL_ANALYTIC}, {"interp-cd", ISOCAST_NORMAL_INTERP_CD}, {NULL, 0}};
-static const name_value accuracy_names[] = {
-    {"fast", ISOCAST_ACCURACY_FAST}, {"balanced", ISOCAST_ACCURACY_BALANCED},
-    {"exact", ISOCAST_ACCURACY_EXACT}, {NULL, 0}};
-static const name_value method_names[] = {
-    {"linear", ISOCAST_INTERSECT_LINEAR}, {"neubauer", ISOCAST_INTERSECT_NEUBAUER},
-    {"marmitt", ISOCAST_INTERSECT_MARMITT}, {NULL, 0}};
-static const name_value precision_names[] = {
-    {"float", ISOCAST_PRECISION_FLOAT}, {"double", ISOCAST_PRECISION_DOUBLE}, {NULL, 0}};
-static const name_value schedule_names[] = {
-    {"groups", ISOCAST_SCHEDULE_GROUPS}, {"static", ISOCAST_SCHEDULE_STATIC},
-    {"dynamic", ISOCAST_SCHEDULE_DYNAMIC}, {NULL, 0}};
-static const name_value curve_names[] = {
-    {"morton", ISOCAST_CURVE_MORTON}, {"hilbert", ISOCAST_CURVE_HILBERT}, {NULL, 0}};
-static const name_value packet_names[] = {{"1", 1}, {"2", 2}, {"4", 4}, {NULL, 0}};
-/* Render modes: a new mode of the library is one line here. */
-static const name_value mode_names[] = {
-    {"standard", ISOCAST_MODE_STANDARD}, {"hybrid", ISOCAST_MODE_HYBRID}, {NULL, 0}};
-/* The paper's two view distances, as orbit zoom factors. */
-static const name_value distance_names[] = {{"far", 1}, {"close", 4}, {NULL, 0}};
-static const name_value block_names[] = {{"4", 4}, {"8", 8}, {NULL, 0}};
-static const name_value tile_names[] = {{"8", 8}, {"16", 16}, {NULL, 0}};
-
-static const char *name_of(const name_value *t, int value)
-{
-    for (; t->name; t++)
-        if (t->value == value) return t->name;
-    return "?";
-}
-
-/* ==== Options ================================================================ */
-enum input_kind { IN_NONE, IN_RAW, IN_NRRD, IN_GEN };
-
-typedef struct options {
-    enum input_kind input;
-    const char *path;                       /* --raw / --nrrd */
-    int gen;                                /* --gen: isocast_generator */
-    uint32_t dims[3];  int has_dims;
-    uint32_t gen_size;                      /* --gen-size: cube edge, 0 unset */
-    int type;                               /* --type (raw), 0 unset */
-    int gen_type;                           /* --gen-type, 0 => natural */
-    int endian;        int has_endian;
-    uint64_t offset;   int has_offset;
-    float spacing[3];  int has_spacing;
-    uint64_t seed;     int has_seed;
-    double gen_params[4]; int has_gen_params;
-
-    double iso;        int has_iso;
-    int width, height, threads, block, tile, normal, mode;
-    int k, packet, adaptive, has_adaptive, accuracy, method, steps, has_steps, precision;
-    int schedule, has_schedule, curve, has_curve;
-
-    float phi, theta;  int has_view;
-    float zoom;        int has_zoom;        /* --zoom, or the far|close word */
-    int zoom_from_word;
-    float eye[3], target[3], up[3];
-    int has_eye, has_target, has_up;
-    float fov;         int has_fov;
-    float ortho;       int has_ortho;
-
-    const char *output, *depth_png, *depth_raw;
+/* ==== The program's own options ============================================ */
+typedef struct render_options {
+    const char *output, *depth_png, *depth_raw, *normal_raw, *position_raw, *surface_raw, *cell_raw, *mask_png;
     int repeat, json;
-} options;
+} render_options;
 
-static int usage_error(const char *fmt, ...)
-{
-    va_list ap;
-    fprintf(stderr, PROG ": ");
-    va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
-    va_end(ap);
-    fprintf(stderr, "\n(see " PROG " --help)\n");
-    return -1;
-}
+static render_options *ro(options *o) { return (render_options *)o->program; }
 
-/* ---- Strict number parsing: the whole word must be the number ---------------- */
-static int parse_double(const char *s, double *out)
-{
-    char *end;
-    double v;
-    if (!*s || *s == ' ' || *s == '\t') return -1;   /* strtod would skip spaces */
-    errno = 0;
-    v = strtod(s, &end);
-    if (*end || errno == ERANGE || !isfinite(v)) return -1;
-    *out = v;
-    return 0;
-}
+static int opt_output(options *o, const char *a)       { ro(o)->output = a; return 0; }
+static int opt_depth_png(options *o, const char *a)    { ro(o)->depth_png = a; return 0; }
+static int opt_depth_raw(options *o, const char *a)    { ro(o)->depth_raw = a; return 0; }
+static int opt_normal_raw(options *o, const char *a)   { ro(o)->normal_raw = a; return 0; }
+static int opt_position_raw(options *o, const char *a) { ro(o)->position_raw = a; return 0; }
+static int opt_surface_raw(options *o, const char *a)  { ro(o)->surface_raw = a; return 0; }
+static int opt_cell_raw(options *o, const char *a)     { ro(o)->cell_raw = a; return 0; }
+static int opt_mask_png(options *o, const char *a)     { ro(o)->mask_png = a; return 0; }
+static int opt_repeat(options *o, const char *a)  { return tool_parse_int("--repeat", a, 1, 100000, &ro(o)->repeat); }
+static int opt_json(options *o, const char *a)    { (void)a; ro(o)->json = 1; return 0; }
 
-static int parse_float(const char *s, float *out)
-{
-    double v;
-    if (parse_double(s, &v) != 0 || fabs(v) > 3.0e38) return -1;
-    *out = (float)v;
-    return 0;
-}
-
-static int parse_long(const char *s, long lo, long hi, long *out)
-{
-    char *end;
-    long v;
-    if (!*s || *s == ' ' || *s == '\t') return -1;
-    errno = 0;
-    v = strtol(s, &end, 10);
-    if (*end || errno == ERANGE || v < lo || v > hi) return -1;
-    *out = v;
-    return 0;
-}
-
-static int parse_u64(const char *s, uint64_t *out)
-{
-    char *end;
-    unsigned long long v;
-    if (*s < '0' || *s > '9') return -1;   /* strtoull silently negates "-1" */
-    errno = 0;
-    v = strtoull(s, &end, 10);
-    if (*end || errno == ERANGE) return -1;
-    *out = (uint64_t)v;
-    return 0;
-}
-
-static int parse_int_opt(const char *opt, const char *s, long lo, long hi, int *out)
-{
-    long v;
-    if (parse_long(s, lo, hi, &v) != 0)
-        return usage_error("%s: '%s' is not an integer in %ld..%ld", opt, s, lo, hi);
-    *out = (int)v;
-    return 0;
-}
-
-static int parse_name(const char *opt, const name_value *t, const char *s, int *out)
-{
-    const name_value *p;
-    for (p = t; p->name; p++)
-        if (strcmp(p->name, s) == 0) {
-            *out = p->value;
-            return 0;
-        }
-    fprintf(stderr, PROG ": %s: unknown value '%s'; use one of:", opt, s);
-    for (p = t; p->name; p++) fprintf(stderr, " %s", p->name);
-    fprintf(stderr, "\n");
-    return -1;
-}
-
-/* Splits a copy of s at sep into at most max parts; returns the count, or -1
- * if there are more parts or s is too long. */
-static int split(const char *s, char sep, char *buf, size_t buf_size, char **parts, int max)
-{
-    int n = 0;
-    char *p;
-    if (strlen(s) >= buf_size) return -1;
-    strcpy(buf, s);
-    for (p = buf;; p++) {
-        if (n == max) return -1;
-        parts[n++] = p;
-        p = strchr(p, sep);
-        if (!p) return n;
-        *p = '\0';
-    }
-}
-
-static int parse_vec3(const char *opt, const char *s, float out[3])
-{
-    char buf[256], *part[3];
-    int i;
-    if (split(s, ',', buf, sizeof buf, part, 3) != 3) goto bad;
-    for (i = 0; i < 3; i++)
-        if (parse_float(part[i], &out[i]) != 0) goto bad;
-    return 0;
-bad:
-    return usage_error("%s: '%s' is not three numbers X,Y,Z", opt, s);
-}
-
-static int parse_dims3(const char *opt, const char *s, uint32_t out[3])
-{
-    char buf[256], *part[3];
-    long v;
-    int i;
-    if (split(s, ',', buf, sizeof buf, part, 3) != 3) goto bad;
-    for (i = 0; i < 3; i++) {
-        if (parse_long(part[i], 1, 65535, &v) != 0) goto bad;
-        out[i] = (uint32_t)v;
-    }
-    return 0;
-bad:
-    return usage_error("%s: '%s' is not three sizes X,Y,Z in 1..65535", opt, s);
-}
-
-/* ---- One parse function per option ----------------------------------------------- */
-typedef int (*parse_fn)(options *o, const char *arg);
-
-static int set_input(options *o, enum input_kind kind, const char *opt)
-{
-    if (o->input != IN_NONE && o->input != kind)
-        return usage_error("%s: give only one of --raw, --nrrd and --gen", opt);
-    o->input = kind;
-    return 0;
-}
-
-static int opt_raw(options *o, const char *a)  { o->path = a; return set_input(o, IN_RAW, "--raw"); }
-static int opt_nrrd(options *o, const char *a) { o->path = a; return set_input(o, IN_NRRD, "--nrrd"); }
-static int opt_gen(options *o, const char *a)
-{
-    if (set_input(o, IN_GEN, "--gen") != 0) return -1;
-    return parse_name("--gen", gen_names, a, &o->gen);
-}
-static int opt_dims(options *o, const char *a) { o->has_dims = 1; return parse_dims3("--dims", a, o->dims); }
-static int opt_type(options *o, const char *a) { return parse_name("--type", type_names, a, &o->type); }
-static int opt_endian(options *o, const char *a)
-{
-    o->has_endian = 1;
-    return parse_name("--endian", endian_names, a, &o->endian);
-}
-static int opt_offset(options *o, const char *a)
-{
-    o->has_offset = 1;
-    if (parse_u64(a, &o->offset) != 0) return usage_error("--offset: '%s' is not a byte count", a);
-    return 0;
-}
-static int opt_spacing(options *o, const char *a)
-{
-    o->has_spacing = 1;
-    if (parse_vec3("--spacing", a, o->spacing) != 0) return -1;
-    if (!(o->spacing[0] > 0 && o->spacing[1] > 0 && o->spacing[2] > 0))
-        return usage_error("--spacing: every component must be positive");
-    return 0;
-}
-static int opt_gen_size(options *o, const char *a)
-{
-    int n = 0;
-    if (parse_int_opt("--gen-size", a, 1, 65535, &n) != 0) return -1;
-    o->gen_size = (uint32_t)n;
-    return 0;
-}
-static int opt_seed(options *o, const char *a)
-{
-    o->has_seed = 1;
-    if (parse_u64(a, &o->seed) != 0) return usage_error("--seed: '%s' is not an unsigned integer", a);
-    return 0;
-}
-static int opt_gen_params(options *o, const char *a)
-{
-    char buf[256], *part[4];
-    int n = split(a, ',', buf, sizeof buf, part, 4), i;
-    o->has_gen_params = 1;
-    memset(o->gen_params, 0, sizeof o->gen_params);
-    for (i = 0; i < n; i++)
-        if (parse_double(part[i], &o->gen_params[i]) != 0) n = -1;
-    if (n < 1) return usage_error("--gen-params: '%s' is not 1 to 4 numbers P0[,P1,...]", a);
-    return 0;
-}
-static int opt_gen_type(options *o, const char *a) { return parse_name("--gen-type", type_names, a, &o->gen_type); }
-static int opt_iso(options *o, const char *a)
-{
-    o->has_iso = 1;
-    if (parse_double(a, &o->iso) != 0) return usage_error("--iso: '%s' is not a finite number", a);
-    return 0;
-}
-static int opt_view(options *o, const char *a)
-{
-    char buf[256], *part[3];
-    int n = split(a, ',', buf, sizeof buf, part, 3), zoom;
-    if (n < 2 || parse_float(part[0], &o->phi) != 0 || parse_float(part[1], &o->theta) != 0)
-        return usage_error("--view: '%s' is not PHI,THETA[,far|close]", a);
-    o->has_view = 1;
-    o->zoom_from_word = 0;
-    if (n == 3) {
-        if (parse_name("--view", distance_names, part[2], &zoom) != 0) return -1;
-        o->zoom = (float)zoom;
-        o->zoom_from_word = 1;
-    }
-    return 0;
-}
-static int opt_zoom(options *o, const char *a)
-{
-    o->has_zoom = 1;
-    if (parse_float(a, &o->zoom) != 0 || !(o->zoom > 0))
-        return usage_error("--zoom: '%s' is not a positive number", a);
-    return 0;
-}
-static int opt_eye(options *o, const char *a)    { o->has_eye = 1; return parse_vec3("--eye", a, o->eye); }
-static int opt_target(options *o, const char *a) { o->has_target = 1; return parse_vec3("--target", a, o->target); }
-static int opt_up(options *o, const char *a)     { o->has_up = 1; return parse_vec3("--up", a, o->up); }
-static int opt_fov(options *o, const char *a)
-{
-    o->has_fov = 1;
-    if (parse_float(a, &o->fov) != 0 || !(o->fov > 0 && o->fov < 180))
-        return usage_error("--fov: '%s' is not an angle in (0, 180) degrees", a);
-    return 0;
-}
-static int opt_ortho(options *o, const char *a)
-{
-    o->has_ortho = 1;
-    if (parse_float(a, &o->ortho) != 0 || !(o->ortho > 0))
-        return usage_error("--ortho: '%s' is not a positive height", a);
-    return 0;
-}
-static int opt_size(options *o, const char *a)
-{
-    char buf[64], *part[2];
-    long w, h;
-    if (split(a, 'x', buf, sizeof buf, part, 2) != 2 || parse_long(part[0], 1, 16384, &w) != 0 ||
-        parse_long(part[1], 1, 16384, &h) != 0)
-        return usage_error("--size: '%s' is not an image size WxH (1..16384 each); "
-                           "the volume size is --gen-size N or --dims X,Y,Z", a);
-    o->width = (int)w;
-    o->height = (int)h;
-    return 0;
-}
-static int opt_width(options *o, const char *a)   { return parse_int_opt("--width", a, 1, 16384, &o->width); }
-static int opt_height(options *o, const char *a)  { return parse_int_opt("--height", a, 1, 16384, &o->height); }
-static int opt_threads(options *o, const char *a) { return parse_int_opt("--threads", a, 0, 256, &o->threads); }
-static int opt_block(options *o, const char *a)   { return parse_name("--block", block_names, a, &o->block); }
-static int opt_tile(options *o, const char *a)    { return parse_name("--tile", tile_names, a, &o->tile); }
-static int opt_normal(options *o, const char *a)  { return parse_name("--normal", normal_names, a, &o->normal); }
-static int opt_mode(options *o, const char *a)    { return parse_name("--mode", mode_names, a, &o->mode); }
-static int opt_k(options *o, const char *a)       { return parse_int_opt("--k", a, 1, 1024, &o->k); }
-static int opt_packet(options *o, const char *a)  { return parse_name("--packet", packet_names, a, &o->packet); }
-static int opt_adaptive(options *o, const char *a) { o->has_adaptive = 1; return parse_int_opt("--adaptive", a, 0, 1, &o->adaptive); }
-static int opt_accuracy(options *o, const char *a) { return parse_name("--accuracy", accuracy_names, a, &o->accuracy); }
-static int opt_method(options *o, const char *a)  { return parse_name("--method", method_names, a, &o->method); }
-static int opt_steps(options *o, const char *a)   { o->has_steps = 1; return parse_int_opt("--steps", a, 0, 64, &o->steps); }
-static int opt_precision(options *o, const char *a) { return parse_name("--precision", precision_names, a, &o->precision); }
-static int opt_schedule(options *o, const char *a) { o->has_schedule = 1; return parse_name("--schedule", schedule_names, a, &o->schedule); }
-static int opt_curve(options *o, const char *a)   { o->has_curve = 1; return parse_name("--curve", curve_names, a, &o->curve); }
-static int opt_output(options *o, const char *a)  { o->output = a; return 0; }
-static int opt_depth_png(options *o, const char *a) { o->depth_png = a; return 0; }
-static int opt_depth_raw(options *o, const char *a) { o->depth_raw = a; return 0; }
-static int opt_repeat(options *o, const char *a)  { return parse_int_opt("--repeat", a, 1, 100000, &o->repeat); }
-static int opt_json(options *o, const char *a)    { (void)a; o->json = 1; return 0; }
-
-/* The table behind the parser and --help.  A row with name NULL is a heading;
- * arg NULL marks a flag; choices (if set) are listed in the help.           */
-typedef struct option_def {
-    const char *name;
-    char short_name;
-    const char *arg;
-    parse_fn parse;
-    const name_value *choices;
-    const char *help;
-} option_def;
-
-static const option_def option_table[] = {
-    {NULL, 0, NULL, NULL, NULL, "Input (exactly one of --raw, --nrrd, --gen)"},
-    {"raw", 0, "PATH", opt_raw, NULL, "headerless samples, x fastest (needs --dims, --type)"},
-    {"dims", 0, "X,Y,Z", opt_dims, NULL, "samples per axis (--raw; or the --gen volume)"},
-    {"type", 0, "TYPE", opt_type, type_names, "sample type of --raw"},
-    {"endian", 0, "ORDER", opt_endian, endian_names, "byte order of --raw (default: native)"},
-    {"offset", 0, "BYTES", opt_offset, NULL, "bytes to skip at the start of --raw"},
-    {"spacing", 0, "X,Y,Z", opt_spacing, NULL, "world units per voxel of --raw (default 1,1,1)"},
-    {"nrrd", 0, "PATH", opt_nrrd, NULL, "NRRD file (.nrrd, or .nhdr + data file)"},
-    {"gen", 0, "NAME", opt_gen, gen_names, "built-in procedural volume"},
-    {"gen-size", 0, "N", opt_gen_size, NULL, "--gen volume of N^3 samples (default 64)"},
-    {"gen-type", 0, "TYPE", opt_gen_type, type_names, "--gen sample type (default: natural)"},
-    {"seed", 0, "S", opt_seed, NULL, "--gen seed (turbulence, phantom)"},
-    {"gen-params", 0, "P0[,P1..]", opt_gen_params, NULL, "--gen parameters, 0 = default (see README)"},
-    {NULL, 0, NULL, NULL, NULL, "Rendering"},
-    {"iso", 0, "VALUE", opt_iso, NULL, "isovalue (default: the volume's suggested one)"},
-    {"size", 0, "WxH", opt_size, NULL, "image size (default 1024x1024)"},
-    {"width", 0, "W", opt_width, NULL, "image width"},
-    {"height", 0, "H", opt_height, NULL, "image height"},
-    {"threads", 0, "N", opt_threads, NULL, "threads for generation, index and frames (0: all CPUs)"},
-    {"block", 0, "B", opt_block, block_names, "index block edge in cells (default 4)"},
-    {"tile", 0, "T", opt_tile, tile_names, "tile edge in pixels (default: the mode's)"},
-    {"normal", 0, "METHOD", opt_normal, normal_names, "surface normals (default central)"},
-    {"mode", 0, "MODE", opt_mode, mode_names, "render mode (default: the library's)"},
-    {"k", 0, "K", opt_k, NULL, "hybrid: blocks per packet list (default 16)"},
-    {"packet", 0, "P", opt_packet, packet_names, "hybrid: packet edge in pixels (default 2)"},
-    {"adaptive", 0, "0|1", opt_adaptive, NULL, "hybrid: adaptive block size (default 1)"},
-    {"schedule", 0, "NAME", opt_schedule, schedule_names, "hybrid Phase II work sharing (default groups)"},
-    {"curve", 0, "NAME", opt_curve, curve_names, "hybrid tile order (default morton)"},
-    {"accuracy", 0, "LEVEL", opt_accuracy, accuracy_names, "intersection accuracy level (default balanced)"},
-    {"method", 0, "NAME", opt_method, method_names, "intersection method (experts; after --accuracy)"},
-    {"steps", 0, "N", opt_steps, NULL, "refinement steps of --method (0: to a few ulps)"},
-    {"precision", 0, "NAME", opt_precision, precision_names, "cell solve precision (default float)"},
-    {NULL, 0, NULL, NULL, NULL, "View (default: --view 60,30,far)"},
-    {"view", 0, "PHI,THETA[,D]", opt_view, NULL,
-     "paper view: zenith PHI, azimuth THETA (degrees); D far (zoom 1) or close (zoom 4)"},
-    {"zoom", 0, "Z", opt_zoom, NULL, "zoom of the --view orbit (1 frames the volume)"},
-    {"eye", 0, "X,Y,Z", opt_eye, NULL, "explicit camera position (world)"},
-    {"target", 0, "X,Y,Z", opt_target, NULL, "explicit look-at point (default: volume centre)"},
-    {"up", 0, "X,Y,Z", opt_up, NULL, "camera up vector (default 0,0,1)"},
-    {"fov", 0, "DEG", opt_fov, NULL, "vertical field of view (overrides the view's)"},
-    {"ortho", 0, "HEIGHT", opt_ortho, NULL, "orthographic projection, HEIGHT world units tall"},
-    {NULL, 0, NULL, NULL, NULL, "Output"},
+static const option_def render_table[] = {
+    {NULL, 0, NULL, NULL, NULL,
+     "Output (each file is written beside its target and renamed only when all were written)"},
     {"output", 'o', "PNG", opt_output, NULL, "colour image (default isocast.png)"},
     {"depth-png", 0, "PNG", opt_depth_png, NULL, "depth as 16-bit grey: near bright, no hit 0"},
-    {"depth-raw", 0, "PATH", opt_depth_raw, NULL,
-     "depth as raw native float32, W*H, row 0 at the top, +inf: no hit"},
+    {"depth-raw", 0, "PATH", opt_depth_raw, NULL, "depth: float32 per pixel, +inf where no hit"},
+    {"normal-raw", 0, "PATH", opt_normal_raw, NULL, "unit world normal facing the eye: 3 float32, 0,0,0 no hit"},
+    {"position-raw", 0, "PATH", opt_position_raw, NULL, "world position of the hit: 3 float32, 0,0,0 no hit"},
+    {"surface-raw", 0, "PATH", opt_surface_raw, NULL, "int32: the --iso hit first (0 = the first given), -1 no hit"},
+    {"cell-raw", 0, "PATH", opt_cell_raw, NULL, "uint32: hit cell x+cx*(y+cy*z), cx = dims x - 1; 4294967295 no hit"},
+    {"mask-png", 0, "PNG", opt_mask_png, NULL, "8-bit grey: 255 where a surface was hit, 0 elsewhere"},
+    {NULL, 0, NULL, NULL, NULL, "Report"},
     {"repeat", 0, "N", opt_repeat, NULL, "render N frames: median time, stats of the last"},
-    {"json", 0, NULL, opt_json, NULL, "print timings and statistics as one JSON object"},
-    {"help", 'h', NULL, NULL, NULL, "print this help and exit"},
-    {"version", 0, NULL, NULL, NULL, "print the library version and exit"},
+    {"json", 0, NULL, opt_json, NULL, "print timings, statistics and the frame plan as one JSON object"},
 };
-#define NUM_OPTIONS (sizeof option_table / sizeof option_table[0])
 
-static void print_help(void)
+static const tool_program render_program = {
+    PROG, "(--gen NAME | --raw PATH --dims X,Y,Z --type T | --nrrd PATH) [options]\n"
+          "Renders the isosurfaces of a 3D scalar volume into image files.",
+    1024, 1024, render_table, sizeof render_table / sizeof render_table[0],
+    "Raw outputs (--*-raw) are headerless little-endian arrays, row 0 at the top, x fastest:\n"
+    "W*H elements of 4 bytes (depth, surface, cell) or W*H*3 (normal, position: x,y,z per pixel).\n"
+    "\nExamples:\n"
+    "  " PROG " --gen ml --gen-size 128 -o ml.png\n"
+    "  " PROG " --raw head.raw --dims 256,256,113 --type u16 --endian big --iso 1200\n"
+    "  " PROG " --nrrd foot.nrrd --view 45,120,close --json --repeat 10\n"
+    "  " PROG " --gen phantom --gen-size 128 --iso 500:#fab394:0.35 --iso 1500 \\\n"
+    "      --light 0.4,0.6,-0.7:shadows --headlight 0.3,0.3,0.3 --clip 0.25,0.4,-0.88,44:capped \\\n"
+    "      --background 0.1,0.1,0.2:0,0,0 -o head.png\n"};
+
+/* The outputs as (option, target) pairs, for the duplicate check and the reports. */
+typedef struct output_name { const char *option; const char *path; } output_name;
+
+static int output_names(const render_options *p, output_name out[8])
 {
-    size_t i;
-    printf("Usage: " PROG " (--gen NAME | --raw PATH --dims X,Y,Z --type T | --nrrd PATH) [options]\n"
-           "Renders the isosurface of a 3D scalar volume with libisocast %s.\n"
-           "Options take their value as the next word or after '='.\n",
-           isocast_version_string());
-    for (i = 0; i < NUM_OPTIONS; i++) {
-        const option_def *d = &option_table[i];
-        char left[64];
-        if (!d->name) {
-            printf("\n%s:\n", d->help);
-            continue;
-        }
-        if (d->short_name) snprintf(left, sizeof left, "-%c, --%s", d->short_name, d->name);
-        else snprintf(left, sizeof left, "    --%s", d->name);
-        if (d->arg) snprintf(left + strlen(left), sizeof left - strlen(left), " %s", d->arg);
-        printf("  %-26s %s", left, d->help);
-        if (d->choices) {
-            const name_value *c;
-            printf(": ");
-            for (c = d->choices; c->name; c++) printf("%s%s", c->name, c[1].name ? "|" : "");
-        }
-        printf("\n");
-    }
-    printf("\nExamples:\n"
-           "  " PROG " --gen ml --gen-size 128 -o ml.png\n"
-           "  " PROG " --raw head.raw --dims 256,256,113 --type u16 --endian big --iso 1200\n"
-           "  " PROG " --nrrd foot.nrrd --view 45,120,close --json --repeat 10\n");
+    const output_name all[8] = {{"--output", p->output}, {"--depth-png", p->depth_png},
+                                {"--depth-raw", p->depth_raw}, {"--normal-raw", p->normal_raw},
+                                {"--position-raw", p->position_raw}, {"--surface-raw", p->surface_raw},
+                                {"--cell-raw", p->cell_raw}, {"--mask-png", p->mask_png}};
+    int i, n = 0;
+    for (i = 0; i < 8; i++)
+        if (all[i].path) out[n++] = all[i];
+    return n;
 }
 
-/* Returns 0 to run, 1 when --help/--version was handled, -1 on a usage error. */
-static int parse_args(int argc, char **argv, options *o)
+static int check_render_options(const render_options *p)
 {
-    int i;
-    memset(o, 0, sizeof *o);
-    o->width = o->height = 1024;
-    o->output = "isocast.png";
-    o->repeat = 1;
-    for (i = 1; i < argc; i++) {
-        const char *word = argv[i], *value = NULL, *eq = NULL;
-        const option_def *d = NULL;
-        size_t k, len;
-        if (word[0] == '-' && word[1] == '-' && word[2]) {
-            eq = strchr(word + 2, '=');
-            len = eq ? (size_t)(eq - word - 2) : strlen(word + 2);
-            for (k = 0; k < NUM_OPTIONS && !d; k++)
-                if (option_table[k].name && strlen(option_table[k].name) == len &&
-                    strncmp(option_table[k].name, word + 2, len) == 0)
-                    d = &option_table[k];
-        } else if (word[0] == '-' && word[1] && !word[2]) {
-            for (k = 0; k < NUM_OPTIONS && !d; k++)
-                if (option_table[k].short_name == word[1]) d = &option_table[k];
-        } else {
-            return usage_error("unexpected argument '%s'", word);
-        }
-        if (!d) return usage_error("unknown option '%s'", word);
-        if (d->arg) {
-            if (eq) value = eq + 1;
-            else if (i + 1 < argc) value = argv[++i];
-            else return usage_error("%s needs a value (%s)", word, d->arg);
-        } else if (eq) {
-            return usage_error("--%s takes no value", d->name);
-        }
-        if (strcmp(d->name, "help") == 0) { print_help(); return 1; }
-        if (strcmp(d->name, "version") == 0) { printf("%s\n", isocast_version_string()); return 1; }
-        if (d->parse(o, value) != 0) return -1;
-    }
-    return 0;
-}
-
-/* Rules that concern several options at once. */
-static int check_options(const options *o)
-{
-    int explicit_camera = o->has_eye || o->has_target;
-    if (o->input == IN_NONE) return usage_error("no input: give --gen, --raw or --nrrd");
-    if (o->input == IN_RAW && (!o->has_dims || !o->type))
-        return usage_error("--raw needs --dims X,Y,Z and --type");
-    if (o->input != IN_RAW && (o->type || o->has_endian || o->has_offset || o->has_spacing))
-        return usage_error("--type, --endian, --offset and --spacing apply to --raw only");
-    if (o->input != IN_GEN && (o->gen_size || o->gen_type || o->has_seed || o->has_gen_params))
-        return usage_error("--gen-size, --gen-type, --seed and --gen-params apply to --gen only");
-    if (o->input == IN_NRRD && o->has_dims)
-        return usage_error("--dims does not apply to --nrrd (the header has them)");
-    if (o->gen_size && o->has_dims) return usage_error("give --gen-size or --dims, not both");
-    if (explicit_camera && (o->has_view || o->has_zoom))
-        return usage_error("--eye/--target and --view/--zoom are exclusive");
-    if (o->has_zoom && o->zoom_from_word)
-        return usage_error("--zoom and the far|close word of --view are exclusive");
+    output_name names[8];
+    int n = output_names(p, names), i, j;
+    for (i = 0; i < n; i++)
+        for (j = 0; j < i; j++)
+            if (strcmp(names[i].path, names[j].path) == 0)
+                return tool_usage_error("%s: '%s' is also the target of %s", names[i].option, names[i].path,
+                                        names[j].option);
     return 0;
 }
 
 /* ==== Running ============================================================ */
-static double now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
-}
-
-/* Prints a failed library call and returns non-zero, so calls chain with ||. */
-static int failed(isocast_status st, const char *what)
-{
-    if (st == ISOCAST_OK) return 0;
-    fprintf(stderr, PROG ": %s: %s: %s\n", what, isocast_status_name(st), isocast_last_error_message());
-    return 1;
-}
-
 /* Everything run() produces, for the reports. */
 typedef struct result {
     isocast_volume *volume;
@@ -547,92 +107,12 @@ typedef struct result {
     isocast_renderer *renderer;
     isocast_volume_info vinfo;
     isocast_index_info iinfo;
+    isocast_frame_plan plan;                 /* of the frames rendered */
     isocast_frame_stats stats;               /* of the last frame */
     double load_ms, build_ms, iso;
     double *frame_ms;                        /* time_total_ms of every frame */
     double median_ms, min_ms, max_ms;
 } result;
-
-static isocast_status load_volume(const options *o, isocast_volume **out)
-{
-    if (o->input == IN_RAW) {
-        isocast_raw_desc d = ISOCAST_RAW_DESC_INIT;
-        d.path = o->path;
-        memcpy(d.dims, o->dims, sizeof d.dims);
-        d.type = (isocast_scalar_type)o->type;
-        d.endian = o->has_endian ? (isocast_endian)o->endian : ISOCAST_ENDIAN_NATIVE;
-        d.header_offset = o->offset;
-        if (o->has_spacing) {
-            d.spacing.x = o->spacing[0]; d.spacing.y = o->spacing[1]; d.spacing.z = o->spacing[2];
-        }
-        return isocast_volume_load_raw(out, &d);
-    }
-    if (o->input == IN_NRRD) return isocast_volume_load_nrrd(out, o->path);
-    {
-        isocast_generator_desc d = ISOCAST_GENERATOR_DESC_INIT;
-        int a;
-        d.generator = (isocast_generator)o->gen;
-        for (a = 0; a < 3; a++) d.dims[a] = o->gen_size ? o->gen_size : o->dims[a]; /* 0 => 64 */
-        d.type = (isocast_scalar_type)o->gen_type;
-        d.seed = o->seed;
-        memcpy(d.params, o->gen_params, sizeof d.params);
-        d.num_threads = (uint32_t)o->threads;
-        return isocast_volume_generate(out, &d);
-    }
-}
-
-static int setup_renderer(const options *o, isocast_renderer *r)
-{
-    int32_t channels = ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_COLOR);
-    /* Depth only when it is written: the renderer skips channels not asked for. */
-    if (o->depth_png || o->depth_raw) channels |= ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_DEPTH);
-    if (failed(isocast_renderer_set_int(r, ISOCAST_PARAM_IMAGE_WIDTH, o->width), "--width") ||
-        failed(isocast_renderer_set_int(r, ISOCAST_PARAM_IMAGE_HEIGHT, o->height), "--height") ||
-        failed(isocast_renderer_set_int(r, ISOCAST_PARAM_NUM_THREADS, o->threads), "--threads") ||
-        failed(isocast_renderer_set_int(r, ISOCAST_PARAM_CHANNELS, channels), "channels") ||
-        (o->mode && failed(isocast_renderer_set_int(r, ISOCAST_PARAM_RENDER_MODE, o->mode), "--mode")) ||
-        (o->tile && failed(isocast_renderer_set_int(r, ISOCAST_PARAM_TILE_SIZE, o->tile), "--tile")) ||
-        (o->normal && failed(isocast_renderer_set_int(r, ISOCAST_PARAM_NORMAL_METHOD, o->normal), "--normal")) ||
-        (o->k && failed(isocast_renderer_set_int(r, ISOCAST_PARAM_HYBRID_K, o->k), "--k")) ||
-        (o->packet && failed(isocast_renderer_set_int(r, ISOCAST_PARAM_HYBRID_PACKET, o->packet), "--packet")) ||
-        (o->has_adaptive && failed(isocast_renderer_set_int(r, ISOCAST_PARAM_HYBRID_ADAPTIVE, o->adaptive), "--adaptive")) ||
-        (o->has_schedule && failed(isocast_renderer_set_int(r, ISOCAST_PARAM_SCHEDULE, o->schedule), "--schedule")) ||
-        (o->has_curve && failed(isocast_renderer_set_int(r, ISOCAST_PARAM_TILE_CURVE, o->curve), "--curve")) ||
-        (o->accuracy && failed(isocast_renderer_set_int(r, ISOCAST_PARAM_ACCURACY, o->accuracy), "--accuracy")) ||
-        (o->method && failed(isocast_renderer_set_int(r, ISOCAST_PARAM_INTERSECT_METHOD, o->method), "--method")) ||
-        (o->has_steps && failed(isocast_renderer_set_int(r, ISOCAST_PARAM_INTERSECT_STEPS, o->steps), "--steps")) ||
-        (o->precision && failed(isocast_renderer_set_int(r, ISOCAST_PARAM_PRECISION, o->precision), "--precision")) ||
-        (o->has_iso && failed(isocast_renderer_set_double(r, ISOCAST_PARAM_ISOVALUE, o->iso), "--iso")))
-        return 1;
-
-    /* The renderer starts at the orbit view (60, 30, zoom 1), with the target
-     * at the volume centre and up = +z; explicit options override parts.    */
-    if (o->has_view || o->has_zoom) {
-        float phi = o->has_view ? o->phi : 60.0f, theta = o->has_view ? o->theta : 30.0f;
-        float zoom = (o->has_zoom || o->zoom_from_word) ? o->zoom : 1.0f;
-        if (failed(isocast_renderer_set_orbit(r, phi, theta, zoom), "--view")) return 1;
-    }
-    if (o->has_eye) {
-        isocast_vec3f v = {o->eye[0], o->eye[1], o->eye[2]};
-        if (failed(isocast_renderer_set_vec3(r, ISOCAST_PARAM_CAMERA_EYE, v), "--eye")) return 1;
-    }
-    if (o->has_target) {
-        isocast_vec3f v = {o->target[0], o->target[1], o->target[2]};
-        if (failed(isocast_renderer_set_vec3(r, ISOCAST_PARAM_CAMERA_TARGET, v), "--target")) return 1;
-    }
-    if (o->has_up) {
-        isocast_vec3f v = {o->up[0], o->up[1], o->up[2]};
-        if (failed(isocast_renderer_set_vec3(r, ISOCAST_PARAM_CAMERA_UP, v), "--up")) return 1;
-    }
-    if (o->has_fov && failed(isocast_renderer_set_float(r, ISOCAST_PARAM_CAMERA_FOVY, o->fov), "--fov"))
-        return 1;
-    if (o->has_ortho &&
-        (failed(isocast_renderer_set_int(r, ISOCAST_PARAM_CAMERA_PROJECTION, ISOCAST_PROJECTION_ORTHOGRAPHIC),
-                "--ortho") ||
-         failed(isocast_renderer_set_float(r, ISOCAST_PARAM_CAMERA_ORTHO_HEIGHT, o->ortho), "--ortho")))
-        return 1;
-    return 0;
-}
 
 static int cmp_double(const void *a, const void *b)
 {
@@ -640,79 +120,169 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-static int write_depth_raw(isocast_renderer *r, const char *path, uint32_t w, uint32_t h)
+static int32_t channel_mask(const render_options *p)
 {
-    size_t n = (size_t)w * h;
-    float *depth = (float *)malloc(n * sizeof *depth);
-    FILE *f;
-    int bad;
-    if (!depth) {
-        fprintf(stderr, PROG ": out of memory for the depth channel\n");
-        return 1;
+    int32_t c = ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_COLOR);
+    /* only the channels written: the renderer skips the others */
+    if (p->depth_png || p->depth_raw) c |= ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_DEPTH);
+    if (p->normal_raw) c |= ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_NORMAL);
+    if (p->position_raw) c |= ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_POSITION);
+    if (p->surface_raw) c |= ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_SURFACE_ID);
+    if (p->cell_raw) c |= ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_CELL);
+    if (p->mask_png) c |= ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_HIT_MASK);
+    return c;
+}
+
+/* A channel of the last frame, copied out; NULL after printing why. */
+static void *read_channel(isocast_renderer *r, isocast_channel c, size_t pixels, const char *what)
+{
+    size_t size = pixels * isocast_channel_pixel_size(c);
+    void *buf = malloc(size ? size : 1);
+    if (!buf) {
+        fprintf(stderr, PROG ": out of memory for %s\n", what);
+        return NULL;
     }
-    if (failed(isocast_renderer_read_channel(r, ISOCAST_CHANNEL_DEPTH, depth, n * sizeof *depth),
-               "--depth-raw")) {
-        free(depth);
-        return 1;
+    if (failed(isocast_renderer_read_channel(r, c, buf, size), what)) {
+        free(buf);
+        return NULL;
     }
-    f = fopen(path, "wb");
-    bad = !f || fwrite(depth, sizeof *depth, n, f) != n;
+    return buf;
+}
+
+/* 4-byte words (float32, int32, uint32) in little-endian order. */
+static int write_le32(const char *path, const char *target, const void *data, size_t words)
+{
+    const uint16_t probe = 1;
+    const int swap = *(const uint8_t *)&probe == 0;
+    const uint8_t *src = (const uint8_t *)data;
+    uint8_t chunk[4096];
+    FILE *f = fopen(path, "wb");
+    size_t i = 0;
+    int bad = !f;
+    while (!bad && i < words) {
+        size_t n = words - i < sizeof chunk / 4 ? words - i : sizeof chunk / 4, k;
+        memcpy(chunk, src + 4 * i, 4 * n);
+        if (swap)
+            for (k = 0; k < n; k++) {
+                uint8_t *w = chunk + 4 * k, t0 = w[0], t1 = w[1];
+                w[0] = w[3]; w[1] = w[2]; w[2] = t1; w[3] = t0;
+            }
+        bad = fwrite(chunk, 4, n, f) != n;
+        i += n;
+    }
     if (f && fclose(f) != 0) bad = 1;
-    if (bad) fprintf(stderr, PROG ": cannot write %s: %s\n", path, strerror(errno));
-    free(depth);
+    if (bad) fprintf(stderr, PROG ": cannot write %s\n", target);
     return bad;
+}
+
+static int write_raw(isocast_renderer *r, tool_outputs *set, const char *target, isocast_channel c,
+                     size_t pixels, const char *what)
+{
+    const char *path;
+    void *buf;
+    int bad;
+    if (!target) return 0;
+    if (!(path = tool_outputs_add(set, target)) || !(buf = read_channel(r, c, pixels, what))) return 1;
+    bad = write_le32(path, target, buf, pixels * isocast_channel_pixel_size(c) / 4);
+    free(buf);
+    return bad;
+}
+
+static int write_mask_png(isocast_renderer *r, tool_outputs *set, const char *target, uint32_t w, uint32_t h)
+{
+    const char *path;
+    uint8_t *mask;
+    size_t i;
+    int bad;
+    if (!(path = tool_outputs_add(set, target)) ||
+        !(mask = (uint8_t *)read_channel(r, ISOCAST_CHANNEL_HIT_MASK, (size_t)w * h, "--mask-png")))
+        return 1;
+    for (i = 0; i < (size_t)w * h; i++) mask[i] = mask[i] ? 255 : 0;
+    bad = tool_write_png(path, w, h, 1, mask);
+    free(mask);
+    return bad;
+}
+
+static int write_library_png(isocast_status (*write)(isocast_renderer *, const char *), isocast_renderer *r,
+                             tool_outputs *set, const char *target)
+{
+    const char *path;
+    if (!target) return 0;
+    if (!(path = tool_outputs_add(set, target))) return 1;
+    return failed(write(r, path), target);
+}
+
+/* Every output, all or nothing: on a failure the temporaries go, and no
+ * target is touched. */
+static int write_outputs(const render_options *p, isocast_renderer *r, uint32_t w, uint32_t h)
+{
+    tool_outputs set;
+    size_t n = (size_t)w * h;
+    int bad;
+    memset(&set, 0, sizeof set);
+    bad = write_library_png(isocast_renderer_write_png, r, &set, p->output) ||
+          write_library_png(isocast_renderer_write_depth_png, r, &set, p->depth_png) ||
+          write_raw(r, &set, p->depth_raw, ISOCAST_CHANNEL_DEPTH, n, "--depth-raw") ||
+          write_raw(r, &set, p->normal_raw, ISOCAST_CHANNEL_NORMAL, n, "--normal-raw") ||
+          write_raw(r, &set, p->position_raw, ISOCAST_CHANNEL_POSITION, n, "--position-raw") ||
+          write_raw(r, &set, p->surface_raw, ISOCAST_CHANNEL_SURFACE_ID, n, "--surface-raw") ||
+          write_raw(r, &set, p->cell_raw, ISOCAST_CHANNEL_CELL, n, "--cell-raw") ||
+          (p->mask_png && write_mask_png(r, &set, p->mask_png, w, h));
+    if (bad) {
+        tool_outputs_abort(&set);
+        return 1;
+    }
+    return tool_outputs_commit(&set);
 }
 
 static int run(const options *o, result *res)
 {
+    const render_options *p = (const render_options *)o->program;
     isocast_index_desc idesc = ISOCAST_INDEX_DESC_INIT;
     double t0, *sorted;
     int i;
 
-    t0 = now_ms();
-    if (failed(load_volume(o, &res->volume), o->path ? o->path : "--gen")) return 1;
-    res->load_ms = now_ms() - t0;
+    t0 = tool_now_ms();
+    if (failed(tool_load_volume(o, &res->volume), o->path ? o->path : "--gen")) return 1;
+    res->load_ms = tool_now_ms() - t0;
     res->vinfo.size = sizeof res->vinfo;
     if (failed(isocast_volume_get_info(res->volume, &res->vinfo), "volume info")) return 1;
 
     idesc.block_size = (uint32_t)o->block;
     idesc.num_threads = (uint32_t)o->threads;
-    t0 = now_ms();
+    t0 = tool_now_ms();
     if (failed(isocast_index_build(&res->index, res->volume, &idesc), "index")) return 1;
-    res->build_ms = now_ms() - t0;
+    res->build_ms = tool_now_ms() - t0;
     res->iinfo.size = sizeof res->iinfo;
     if (failed(isocast_index_get_info(res->index, &res->iinfo), "index info")) return 1;
 
+    res->plan.size = sizeof res->plan;
     if (failed(isocast_renderer_create(&res->renderer, res->index), "renderer") ||
-        setup_renderer(o, res->renderer) ||
-        failed(isocast_renderer_get_double(res->renderer, ISOCAST_PARAM_ISOVALUE, &res->iso), "isovalue"))
+        tool_setup_renderer(o, res->renderer, channel_mask(p)) ||
+        failed(isocast_renderer_get_double(res->renderer, ISOCAST_PARAM_ISOVALUE, &res->iso), "isovalue") ||
+        failed(isocast_renderer_get_plan(res->renderer, &res->plan), "frame plan"))
         return 1;
 
-    res->frame_ms = (double *)malloc(2 * (size_t)o->repeat * sizeof(double));
+    res->frame_ms = (double *)malloc(2 * (size_t)p->repeat * sizeof(double));
     if (!res->frame_ms) {
         fprintf(stderr, PROG ": out of memory\n");
         return 1;
     }
-    for (i = 0; i < o->repeat; i++) {
+    for (i = 0; i < p->repeat; i++) {
         res->stats.size = sizeof res->stats;
         if (failed(isocast_renderer_render_sync(res->renderer, NULL, NULL), "render") ||
             failed(isocast_renderer_get_stats(res->renderer, &res->stats), "stats"))
             return 1;
         res->frame_ms[i] = res->stats.time_total_ms;
     }
-    sorted = res->frame_ms + o->repeat;      /* the second half of the buffer */
-    memcpy(sorted, res->frame_ms, (size_t)o->repeat * sizeof *sorted);
-    qsort(sorted, (size_t)o->repeat, sizeof *sorted, cmp_double);
+    sorted = res->frame_ms + p->repeat;      /* the second half of the buffer */
+    memcpy(sorted, res->frame_ms, (size_t)p->repeat * sizeof *sorted);
+    qsort(sorted, (size_t)p->repeat, sizeof *sorted, cmp_double);
     res->min_ms = sorted[0];
-    res->max_ms = sorted[o->repeat - 1];
-    res->median_ms = 0.5 * (sorted[(o->repeat - 1) / 2] + sorted[o->repeat / 2]);
+    res->max_ms = sorted[p->repeat - 1];
+    res->median_ms = 0.5 * (sorted[(p->repeat - 1) / 2] + sorted[p->repeat / 2]);
 
-    if (failed(isocast_renderer_write_png(res->renderer, o->output), o->output)) return 1;
-    if (o->depth_png && failed(isocast_renderer_write_depth_png(res->renderer, o->depth_png), o->depth_png))
-        return 1;
-    if (o->depth_raw && write_depth_raw(res->renderer, o->depth_raw, res->stats.width, res->stats.height))
-        return 1;
-    return 0;
+    return write_outputs(p, res->renderer, res->stats.width, res->stats.height);
 }
 
 /* ==== Reports ============================================================ */
@@ -768,14 +338,19 @@ static void json_str(const char *s)
     putchar('"');
 }
 
-static void json_fields(const void *base, const stat_field *fields, size_t n)
+static void json_members(const void *base, const stat_field *fields, size_t n)
 {
     size_t i;
-    printf("{");
     for (i = 0; i < n; i++) {
         printf("%s\"%s\": ", i ? ", " : "", fields[i].name);
         print_field(base, &fields[i]);
     }
+}
+
+static void json_fields(const void *base, const stat_field *fields, size_t n)
+{
+    printf("{");
+    json_members(base, fields, n);
     printf("}");
 }
 
@@ -785,8 +360,117 @@ static void input_name(const options *o, char *buf, size_t size)
     else snprintf(buf, size, "%s", o->path);
 }
 
+#define FP_U32(f) {#f, offsetof(isocast_frame_plan, f), 'w'}
+static const stat_field plan_fields[] = {
+    FP_U32(num_isosurfaces), FP_U32(num_lights), FP_U32(num_shadow_lights), FP_U32(ao_samples),
+    FP_U32(num_clip_planes), FP_U32(max_layers), FP_U32(secondary_rays_per_hit)};
+
+/* The frame plan's stages, in bit order. */
+static const name_value stage_names[] = {
+    {"trace", ISOCAST_STAGE_TRACE}, {"multi_iso", ISOCAST_STAGE_MULTI_ISO}, {"layers", ISOCAST_STAGE_LAYERS},
+    {"clip", ISOCAST_STAGE_CLIP}, {"cap", ISOCAST_STAGE_CAP}, {"normals", ISOCAST_STAGE_NORMALS},
+    {"shade", ISOCAST_STAGE_SHADE}, {"lights", ISOCAST_STAGE_LIGHTS}, {"specular", ISOCAST_STAGE_SPECULAR},
+    {"shadows", ISOCAST_STAGE_SHADOWS}, {"ao", ISOCAST_STAGE_AO}, {"fog", ISOCAST_STAGE_FOG},
+    {"gradient", ISOCAST_STAGE_GRADIENT}, {NULL, 0}};
+
+static const name_value light_names[] = {
+    {"headlight", ISOCAST_LIGHT_HEADLIGHT}, {"directional", ISOCAST_LIGHT_DIRECTIONAL},
+    {"point", ISOCAST_LIGHT_POINT}, {NULL, 0}};
+
+static void json_vec(isocast_vec3f v)
+{
+    printf("[");
+    json_num(v.x); printf(", "); json_num(v.y); printf(", "); json_num(v.z);
+    printf("]");
+}
+
+static void json_plan(const isocast_frame_plan *plan)
+{
+    const name_value *s;
+    int n = 0;
+    printf(" \"plan\": {\"stages\": [");
+    for (s = stage_names; s->name; s++)
+        if (plan->stages & (uint32_t)s->value) printf("%s\"%s\"", n++ ? ", " : "", s->name);
+    printf("], \"stage_bits\": %u, ", (unsigned)plan->stages);
+    json_members(plan, plan_fields, NUM_FIELDS(plan_fields));
+    printf("},\n");
+}
+
+/* The scene as the renderer holds it (getters), and the lists the options
+ * gave it (the library has no getters for those). */
+static int json_scene(const options *o, isocast_renderer *r)
+{
+    isocast_isosurface iso[TOOL_MAX_ISOS];
+    isocast_light lights[TOOL_MAX_LIGHTS];
+    static const struct { const char *name; isocast_param p; char kind; } params[] = {
+        {"isovalue", ISOCAST_PARAM_ISOVALUE, 'd'}, {"surface_color", ISOCAST_PARAM_SURFACE_COLOR, 'v'},
+        {"ambient", ISOCAST_PARAM_AMBIENT, 'd'}, {"specular", ISOCAST_PARAM_SPECULAR, 'd'},
+        {"shininess", ISOCAST_PARAM_SHININESS, 'd'}, {"ao_samples", ISOCAST_PARAM_AO_SAMPLES, 'i'},
+        {"ao_radius", ISOCAST_PARAM_AO_RADIUS, 'd'}, {"ao_seed", ISOCAST_PARAM_AO_SEED, 'i'},
+        {"max_layers", ISOCAST_PARAM_MAX_LAYERS, 'i'}, {"clip_box", ISOCAST_PARAM_CLIP_BOX, 'i'},
+        {"clip_box_min", ISOCAST_PARAM_CLIP_BOX_MIN, 'v'}, {"clip_box_max", ISOCAST_PARAM_CLIP_BOX_MAX, 'v'},
+        {"clip_cap", ISOCAST_PARAM_CLIP_CAP, 'i'}, {"fog_start", ISOCAST_PARAM_FOG_START, 'd'},
+        {"fog_end", ISOCAST_PARAM_FOG_END, 'd'}, {"fog_color", ISOCAST_PARAM_FOG_COLOR, 'v'},
+        {"background", ISOCAST_PARAM_BACKGROUND_COLOR, 'v'},
+        {"background_bottom", ISOCAST_PARAM_BACKGROUND_BOTTOM, 'v'},
+        {"background_gradient", ISOCAST_PARAM_BACKGROUND_GRADIENT, 'i'}};
+    size_t i;
+    int n, j;
+    printf(" \"scene\": {");
+    for (i = 0; i < sizeof params / sizeof params[0]; i++) {
+        int32_t iv;
+        double dv;
+        isocast_vec3f vv;
+        printf("%s\"%s\": ", i ? ", " : "", params[i].name);
+        if (params[i].kind == 'i') {
+            if (failed(isocast_renderer_get_int(r, params[i].p, &iv), params[i].name)) return 1;
+            printf("%d", (int)iv);
+        } else if (params[i].kind == 'd') {
+            if (failed(isocast_renderer_get_double(r, params[i].p, &dv), params[i].name)) return 1;
+            json_num(dv);
+        } else {
+            if (failed(isocast_renderer_get_vec3(r, params[i].p, &vv), params[i].name)) return 1;
+            json_vec(vv);
+        }
+    }
+    printf(",\n  \"isosurfaces\": [");
+    n = o->n_isos > 1 || (o->n_isos == 1 && o->isos[0].opacity < 1.0f) ? tool_scene_isosurfaces(o, r, iso) : 0;
+    for (j = 0; j < n; j++) {
+        printf("%s{\"value\": ", j ? ", " : "");
+        json_num(iso[j].value);
+        printf(", \"color\": ");
+        json_vec(iso[j].color);
+        printf(", \"opacity\": ");
+        json_num(iso[j].opacity);
+        printf("}");
+    }
+    printf("],\n  \"lights\": [");
+    n = tool_scene_lights(o, lights);
+    for (j = 0; j < n; j++) {
+        printf("%s{\"type\": \"%s\", \"vector\": ", j ? ", " : "", name_of(light_names, (int)lights[j].type));
+        json_vec(lights[j].vector);
+        printf(", \"color\": ");
+        json_vec(lights[j].color);
+        printf(", \"shadows\": %u}", (unsigned)lights[j].cast_shadows);
+    }
+    printf("],\n  \"clip_planes\": [");
+    for (j = 0; j < o->n_clips; j++) {
+        printf("%s[", j ? ", " : "");
+        for (n = 0; n < 4; n++) {
+            printf("%s", n ? ", " : "");
+            json_num(o->clips[j][n]);
+        }
+        printf("]");
+    }
+    printf("]},\n");
+    return 0;
+}
+
 static int report_json(const options *o, const result *res)
 {
+    const render_options *p = (const render_options *)o->program;
+    output_name outs[8];
+    int n_outs = output_names(p, outs);
     const isocast_volume_info *v = &res->vinfo;
     const isocast_index_info *x = &res->iinfo;
     char name[1024];
@@ -818,12 +502,15 @@ static int report_json(const options *o, const result *res)
            (unsigned)res->stats.height);
     json_num(res->iso);
     printf(", \"mode\": \"%s\", \"threads\": %u, \"repeat\": %d},\n",
-           name_of(mode_names, (int)res->stats.render_mode), (unsigned)res->stats.num_threads, o->repeat);
+           name_of(mode_names, (int)res->stats.render_mode), (unsigned)res->stats.num_threads, p->repeat);
     printf(" \"times\": {\"load_ms\": %.3f, \"index_build_ms\": %.3f, \"frame_median_ms\": %.3f, "
            "\"frame_min_ms\": %.3f, \"frame_max_ms\": %.3f, \"frame_ms\": [",
            res->load_ms, res->build_ms, res->median_ms, res->min_ms, res->max_ms);
-    for (i = 0; i < o->repeat; i++) printf("%s%.3f", i ? ", " : "", res->frame_ms[i]);
-    printf("]},\n \"stats\": ");
+    for (i = 0; i < p->repeat; i++) printf("%s%.3f", i ? ", " : "", res->frame_ms[i]);
+    printf("]},\n");
+    json_plan(&res->plan);
+    if (json_scene(o, res->renderer)) return 1;
+    printf(" \"stats\": ");
     json_fields(&res->stats, frame_fields, NUM_FIELDS(frame_fields));
     printf(",\n \"threads\": [");
     for (t = 0; t < res->stats.num_threads; t++) {
@@ -832,12 +519,17 @@ static int report_json(const options *o, const result *res)
         printf("%s\n  ", t ? "," : "");
         json_fields(&ts, thread_fields, NUM_FIELDS(thread_fields));
     }
-    printf("],\n \"outputs\": {\"color\": ");
-    json_str(o->output);
-    printf(", \"depth_png\": ");
-    if (o->depth_png) json_str(o->depth_png); else printf("null");
-    printf(", \"depth_raw\": ");
-    if (o->depth_raw) json_str(o->depth_raw); else printf("null");
+    printf("],\n \"outputs\": {");
+    for (i = 0; i < n_outs; i++) {
+        /* "--depth-raw" -> "depth_raw"; -o is "color" */
+        char key[32];
+        size_t k;
+        snprintf(key, sizeof key, "%s", strcmp(outs[i].option, "--output") == 0 ? "color" : outs[i].option + 2);
+        for (k = 0; key[k]; k++)
+            if (key[k] == '-') key[k] = '_';
+        printf("%s\"%s\": ", i ? ", " : "", key);
+        json_str(outs[i].path);
+    }
     printf("}}\n");
     return 0;
 }
@@ -860,6 +552,10 @@ static void text_fields(const char *label, const void *base, const stat_field *f
 
 static int report_text(const options *o, const result *res)
 {
+    const render_options *p = (const render_options *)o->program;
+    const name_value *s;
+    output_name outs[8];
+    int n_outs = output_names(p, outs), i;
     const isocast_volume_info *v = &res->vinfo;
     const isocast_index_info *x = &res->iinfo;
     char name[1024];
@@ -877,9 +573,13 @@ static int report_text(const options *o, const result *res)
     printf("frame    %ux%u, %s, %u threads, iso %g: %.2f ms", (unsigned)res->stats.width,
            (unsigned)res->stats.height, name_of(mode_names, (int)res->stats.render_mode),
            (unsigned)res->stats.num_threads, res->iso, res->median_ms);
-    if (o->repeat > 1)
-        printf(" (median of %d, min %.2f, max %.2f)", o->repeat, res->min_ms, res->max_ms);
+    if (p->repeat > 1)
+        printf(" (median of %d, min %.2f, max %.2f)", p->repeat, res->min_ms, res->max_ms);
+    printf("\nplan    ");
+    for (s = stage_names; s->name; s++)
+        if (res->plan.stages & (uint32_t)s->value) printf(" %s", s->name);
     printf("\n");
+    text_fields("", &res->plan, plan_fields, NUM_FIELDS(plan_fields));
     text_fields("stats", &res->stats, frame_fields, NUM_FIELDS(frame_fields));
     for (t = 0; t < res->stats.num_threads; t++) {
         isocast_thread_stats ts = ISOCAST_THREAD_STATS_INIT;
@@ -888,22 +588,29 @@ static int report_text(const options *o, const result *res)
         snprintf(label, sizeof label, "thread%u", (unsigned)t);
         text_fields(label, &ts, thread_fields, NUM_FIELDS(thread_fields));
     }
-    printf("wrote    %s%s%s%s%s\n", o->output, o->depth_png ? ", " : "", o->depth_png ? o->depth_png : "",
-           o->depth_raw ? ", " : "", o->depth_raw ? o->depth_raw : "");
+    printf("wrote   ");
+    for (i = 0; i < n_outs; i++) printf(" %s%s", outs[i].path, i + 1 < n_outs ? "," : "");
+    printf("\n");
     return 0;
 }
 
 int main(int argc, char **argv)
 {
+    render_options p;
     options o;
     result res;
-    int rc = parse_args(argc, argv, &o);
+    int rc;
+    memset(&p, 0, sizeof p);
+    p.output = "isocast.png";
+    p.repeat = 1;
+    o.program = &p;
+    rc = tool_parse_args(&render_program, argc, argv, &o);
     if (rc != 0) return rc > 0 ? 0 : EXIT_USAGE;
-    if (check_options(&o) != 0) return EXIT_USAGE;
+    if (tool_check_options(&o) != 0 || check_render_options(&p) != 0) return EXIT_USAGE;
 
     memset(&res, 0, sizeof res);
     rc = run(&o, &res);
-    if (rc == 0) rc = o.json ? report_json(&o, &res) : report_text(&o, &res);
+    if (rc == 0) rc = p.json ? report_json(&o, &res) : report_text(&o, &res);
 
     /* Children retain their parents: any release order is safe. */
     isocast_renderer_release(res.renderer);

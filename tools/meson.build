@@ -1,7 +1,15 @@
 # Command-line programs installed with the library (zstd's programs/,
-# libxkbcommon's tools/): isocast-render renders any volume the library reads.
+# libxkbcommon's tools/): isocast-render renders any volume the library reads
+# into files; isocast-viewer (with SDL2) shows it in a window.  Both parse
+# the same options (tool_options.c) and set up the same scene (tool_scene.c).
+tool_common = static_library('isocast_tool_common',
+  'tool_options.c', 'tool_scene.c', 'tool_outputs.c', 'tool_png.c',
+  dependencies: [isocast_dep, png_dep, m_dep],
+  install: false)
+tool_common_dep = declare_dependency(link_with: tool_common, dependencies: [isocast_dep, png_dep, m_dep])
+
 isocast_render = executable('isocast-render', 'isocast_render.c',
-  dependencies: [isocast_dep, m_dep],
+  dependencies: tool_common_dep,
   install: true)
 
 # Smoke tests: each run renders a small frame into the build directory.
@@ -14,5 +22,18 @@ test('render-json', isocast_render, suite: 'tools',
   args: ['--gen', 'torus', '--gen-size', '24', '--size', '40x40', '--json', '--repeat', '2',
          '-o', out / 'test-torus.png'])
 test('render-help', isocast_render, args: ['--help'], suite: 'tools')
-test('render-bad-option', isocast_render, args: ['--no-such-option'], suite: 'tools',
-  should_fail: true)
+
+# The scene options and outputs, checked through --json and the written
+# files (tests/cli_test.py), and the exact usage-error status and message.
+python3 = find_program('python3', required: false)
+if python3.found()
+  foreach c : ['iso-single', 'surface-ids', 'clip-capped', 'clip-box', 'translucent', 'lights', 'effects',
+               'background', 'usage-errors', 'help-lists-options', 'outputs-all-or-nothing',
+               'wrapper-selftest']
+    test('cli-' + c, python3, suite: 'tools', timeout: 120,
+         args: [files('tests/cli_test.py'), isocast_render, c])
+  endforeach
+  test('render-bad-option', python3, suite: 'tools',
+       args: [files('tests/expect_exit.py'), '2', '^isocast-render: unknown option \'--no-such-option\'\n',
+              isocast_render, '--no-such-option'])
+endif
