@@ -37,3 +37,22 @@ if python3.found()
        args: [files('tests/expect_exit.py'), '2', '^isocast-render: unknown option \'--no-such-option\'\n',
               isocast_render, '--no-such-option'])
 endif
+
+# isocast-viewer: an interactive window, built where SDL2 is found.
+sdl2_dep = dependency('sdl2', required: false)
+if sdl2_dep.found()
+  isocast_viewer = executable('isocast-viewer', 'isocast_viewer.c', 'viewer_camera.c', 'viewer_frames.c',
+    'viewer_script.c',
+    dependencies: [tool_common_dep, sdl2_dep],
+    install: true)
+else
+  message('isocast-viewer is not built: SDL2 was not found (install libsdl2-dev)')
+endif
+
+# The viewer under Xvfb, driven by tests/viewer.script: screenshots and its
+# log show the surface drawn, each key's effect, the previews while dragging
+# and a cancelled frame.  SKIP (77) without SDL2 or Xvfb.
+if python3.found()
+  test('viewer', python3, suite: 'tools', timeout: 120,
+       args: [files('tests/viewer_test.py'), sdl2_dep.found() ? isocast_viewer : ''])
+endif
