@@ -526,6 +526,10 @@ static void loop(viewer *v)
 /* ==== Setup ====================================================================== */
 static int open_window(viewer *v)
 {
+    /* By default SDL would put the software renderer's window surface on a
+     * GL texture (Mesa's swrast under Xvfb); the X server's own image path
+     * is all a CPU-made frame needs. */
+    SDL_SetHint(SDL_HINT_FRAMEBUFFER_ACCELERATION, "0");
     if (SDL_Init(SDL_INIT_VIDEO) != 0) {
         fprintf(stderr, PROG ": SDL: %s\n", SDL_GetError());
         return 1;
@@ -589,14 +593,15 @@ int main(int argc, char **argv)
         loop(&v);
         rc = v.failed;
     }
+    /* The renderer's threads called SDL_PushEvent: they end before SDL does. */
     viewer_frames_destroy(&v.frames);
+    isocast_renderer_release(v.renderer);
+    isocast_index_release(index);
+    isocast_volume_release(vol);
     if (v.texture) SDL_DestroyTexture(v.texture);
     if (v.sdl) SDL_DestroyRenderer(v.sdl);
     if (v.window) SDL_DestroyWindow(v.window);
     SDL_Quit();
     viewer_script_free(&v.script);
-    isocast_renderer_release(v.renderer);
-    isocast_index_release(index);
-    isocast_volume_release(vol);
     return rc ? 1 : 0;
 }
