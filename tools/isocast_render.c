@@ -68,9 +68,9 @@ static const tool_program render_program = {
     "  " PROG " --gen ml --gen-size 128 -o ml.png\n"
     "  " PROG " --raw head.raw --dims 256,256,113 --type u16 --endian big --iso 1200\n"
     "  " PROG " --nrrd foot.nrrd --view 45,120,close --json --repeat 10\n"
-    "  " PROG " --gen phantom --gen-size 128 --iso 500:#fab394:0.35 --iso 1500 \\\n"
-    "      --light 0.4,0.6,-0.7:shadows --headlight 0.3,0.3,0.3 --clip 0.25,0.4,-0.88,44:capped \\\n"
-    "      --background 0.1,0.1,0.2:0,0,0 -o head.png\n"};
+    "  " PROG " --gen phantom --gen-size 128 --view 72,-110 --zoom 1.45 \\\n"
+    "      --iso 500:#fab394:0.35 --iso 1500 --light 0.4,0.6,-0.7:shadows --headlight 0.3,0.3,0.3 \\\n"
+    "      --clip 0.25,0.4,-0.88,44:capped --background 0.2,0.23,0.3:0,0,0 -o head.png\n"};
 
 /* The outputs as (option, target) pairs, for the duplicate check and the reports. */
 typedef struct output_name { const char *option; const char *path; } output_name;

@@ -23,9 +23,13 @@ SKIP = 77
 HERE = os.path.dirname(os.path.abspath(__file__))
 W, H = 320, 240
 TEST_ARGS = ['--gen', 'ml', '--gen-size', '48', '--size', '%dx%d' % (W, H), '--threads', '2']
-README_ARGS = ['--gen', 'phantom', '--gen-size', '160', '--size', '640x480', '--iso', '1500',
-               '--iso', '500:#fab394:0.35', '--light', '0.4,0.6,-0.7:shadows', '--headlight', '0.35,0.35,0.35',
-               '--background', '0.16,0.17,0.22:0.02,0.02,0.03']
+# The CT scene of examples/ct_scene.c, through the command line.
+README_ARGS = ['--gen', 'phantom', '--gen-size', '160', '--seed', '1', '--size', '640x480',
+               '--view', '72,-110', '--zoom', '1.45',
+               '--iso', '500:0.98,0.70,0.58:0.35', '--iso', '1500:0.97,0.95,0.88',
+               '--light', '0.40,0.60,-0.69:shadows:0.95,0.92,0.85', '--headlight', '0.30,0.32,0.36',
+               '--clip', '0.25,0.40,-0.88,54.66:capped', '--specular', '0.25', '--ambient', '0.15',
+               '--background', '0.20,0.23,0.30:0.02,0.02,0.04']
 
 
 class Failure(Exception):
