@@ -434,21 +434,21 @@ static void draw(viewer *v)
     if (v->texture) SDL_RenderCopy(v->sdl, v->texture, NULL, NULL);
 }
 
-/* The file name of shot n from the pattern (its one %d, if any). */
+/* The file name of shot n from the pattern (its one %d or %0Nd, if any;
+ * opt_screenshot checked the form). */
 static void shot_name(const char *pattern, int n, char *out, size_t size)
 {
-    const char *p = strchr(pattern, '%');
-    char spec[8], num[32];
-    size_t k;
+    const char *p = strchr(pattern, '%'), *q;
+    char num[32];
+    int width = 0;
     if (!p) { snprintf(out, size, "%s", pattern); return; }
-    for (k = 0; p[k] != 'd' && k < sizeof spec - 2; k++) spec[k] = p[k];
-    spec[k] = 'd';
-    spec[k + 1] = '\0';
-    snprintf(num, sizeof num, spec, n);
-    snprintf(out, size, "%.*s%s%s", (int)(p - pattern), pattern, num, p + k + 1);
+    for (q = p + 1; *q >= '0' && *q <= '9'; q++) width = 10 * width + (*q - '0');
+    snprintf(num, sizeof num, p[1] == '0' ? "%0*d" : "%*d", width, n);
+    snprintf(out, size, "%.*s%s%s", (int)(p - pattern), pattern, num, q + 1);
 }
 
-/* The window as drawn, through a temporary beside the target. */
+/* The window as drawn, through a temporary beside the target.  A failure
+ * is reported and the viewer goes on. */
 static int screenshot(viewer *v)
 {
     char path[1024];
@@ -507,17 +507,14 @@ static void loop(viewer *v)
         schedule(v);
         if (redraw) {
             draw(v);
-            if (v->shots_pending && up_to_date(v)) {
-                for (; v->shots_pending; v->shots_pending--)
-                    if (screenshot(v)) v->failed = 1;
-            }
+            if (v->shots_pending && up_to_date(v))
+                for (; v->shots_pending; v->shots_pending--) screenshot(v);
             SDL_RenderPresent(v->sdl);
             update_title(v);
             fflush(stdout);
         } else if (v->shots_pending && up_to_date(v)) {
             draw(v);
-            for (; v->shots_pending; v->shots_pending--)
-                if (screenshot(v)) v->failed = 1;
+            for (; v->shots_pending; v->shots_pending--) screenshot(v);
             SDL_RenderPresent(v->sdl);
         }
     }

@@ -71,7 +71,7 @@ def run_viewer(exe, args, script, workdir):
     env['ASAN_OPTIONS'] = ':'.join(filter(None, [env.get('ASAN_OPTIONS'), 'detect_leaks=0']))
     try:
         proc = subprocess.run([exe] + args + ['--script', script, '--verbose',
-                                              '--screenshot', os.path.join(workdir, 'shot-%d.png')],
+                                              '--screenshot', os.path.join(workdir, 'shot-%03d.png')],
                               capture_output=True, text=True, timeout=90, env=env, cwd=workdir)
     finally:
         xvfb.terminate()
@@ -101,6 +101,8 @@ def test(exe):
         log = run_viewer(exe, TEST_ARGS, os.path.join(HERE, 'viewer.script'), d)
         paths = shots(log)
         check(len(paths) == 9, 'wanted 9 screenshots, the log has %d:\n%s' % (len(paths), '\n'.join(log)))
+        check([os.path.basename(p) for p in paths] == ['shot-%03d.png' % i for i in range(1, 10)],
+              'screenshot names %s' % paths)
         img = [image(p) for p in paths]
         pix = [[im.pixel(x, y) for y in range(H) for x in range(W)] for im in img]
 
@@ -164,6 +166,34 @@ def readme(exe, out):
         shutil.rmtree(d, ignore_errors=True)
 
 
+def usage(exe):
+    """Bad viewer options and scripts are usage errors (exit 2) naming the
+    option or the script line; they need no display."""
+    d = tempfile.mkdtemp(prefix='isocast-viewer-')
+    try:
+        bad = os.path.join(d, 'bad.script')
+        with open(bad, 'w') as f:
+            f.write('0 idle\n# fine\n10 key NoSuchKey\n')
+        back = os.path.join(d, 'back.script')
+        with open(back, 'w') as f:
+            f.write('10 idle\n5 key q\n')
+        for args, message in ((['--preview', '3'], '--preview'), (['--screenshot', 'a%s.png'], '--screenshot'),
+                              (['--screenshot', 'a%d%d.png'], '--screenshot'), (['--refine-ms', '-1'], '--refine-ms'),
+                              (['--iso', '0.5:red'], '--iso'), (['--json'], "unknown option '--json'"),
+                              (['--script', bad], 'bad.script:3: unknown key name'),
+                              (['--script', back], 'back.script:2: times must not decrease'),
+                              (['--script', os.path.join(d, 'none')], 'cannot read')):
+            proc = subprocess.run([exe, '--gen', 'sphere', '--gen-size', '8'] + args, capture_output=True,
+                                  text=True, timeout=30, env=dict(os.environ, DISPLAY=':9999'))
+            check(proc.returncode == 2, '%s: exit status %d, wanted 2\n%s' % (args, proc.returncode, proc.stderr))
+            check(message in proc.stderr, '%s: the message does not say %r:\n%s' % (args, message, proc.stderr))
+        out = subprocess.run([exe, '--help'], capture_output=True, text=True, timeout=30).stdout
+        for word in ('--script FILE', '--preview', 'Page Up/Page Down', 'screenshot', '--iso V[:COLOUR[:OPACITY]]'):
+            check(word in out, '--help does not mention %r' % word)
+    finally:
+        shutil.rmtree(d, ignore_errors=True)
+
+
 def main(argv):
     if len(argv) not in (2, 4) or (len(argv) == 4 and argv[2] != '--readme'):
         print(__doc__)
@@ -172,10 +202,11 @@ def main(argv):
     if not exe or not os.path.exists(exe):
         print('SKIP: isocast-viewer was not built (SDL2 not found)')
         return SKIP
-    if shutil.which('Xvfb') is None:
-        print('SKIP: Xvfb is not installed')
-        return SKIP
     try:
+        usage(os.path.abspath(exe))
+        if shutil.which('Xvfb') is None:
+            print('SKIP: Xvfb is not installed (the usage checks passed)')
+            return SKIP
         if len(argv) == 4:
             readme(os.path.abspath(exe), argv[3])
         else:
