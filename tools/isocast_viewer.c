@@ -497,12 +497,15 @@ static void loop(viewer *v)
         int redraw = 0;
         if (SDL_WaitEventTimeout(&ev, wait_ms(v))) {
             do {
-                if (ev.type == v->frames.done_event) { frame_done(v); redraw = 1; }
-                else {
+                if (ev.type != v->frames.done_event) {
                     on_event(v, &ev);
                     if (ev.type == SDL_WINDOWEVENT) redraw = 1;
                 }
             } while (!v->quit && SDL_PollEvent(&ev));
+        }
+        if (viewer_frames_ready(&v->frames)) {
+            frame_done(v);
+            redraw = 1;
         }
         schedule(v);
         if (redraw) {

@@ -87,6 +87,16 @@ void viewer_frames_cancel(viewer_frames *f)
     f->cancel_sent = 1;
 }
 
+int viewer_frames_ready(viewer_frames *f)
+{
+    int ready;
+    if (!f->in_flight) return 0;
+    SDL_LockMutex(f->lock);
+    ready = f->finished.id == f->current.id;
+    SDL_UnlockMutex(f->lock);
+    return ready;
+}
+
 viewer_frame viewer_frames_finish(viewer_frames *f)
 {
     viewer_frame done = f->current;

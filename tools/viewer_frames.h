@@ -41,6 +41,9 @@ isocast_status viewer_frames_start(viewer_frames *f, uint32_t width, uint32_t he
                                    uint64_t generation);
 /* Asks the frame in flight to stop (no-op when none or already asked). */
 void viewer_frames_cancel(viewer_frames *f);
+/* Whether the frame in flight has delivered its DONE (the event only wakes
+ * the main thread; this is the truth, so a lost wake-up costs a loop turn). */
+int viewer_frames_ready(viewer_frames *f);
 /* On the DONE event: waits for the frame to let go of the renderer and
  * returns what finished; the frame is no longer in flight. */
 viewer_frame viewer_frames_finish(viewer_frames *f);
