@@ -207,7 +207,9 @@ void isocast__isoset_init(isocast__isoset *set, const isocast_index *x, const do
     int j;
     set->n = n < 1 ? 1 : (n > ISOCAST__MAX_ISOS ? ISOCAST__MAX_ISOS : n);
     for (j = 0; j < set->n; j++) {
+        double c = ceil(isos[j]);
         set->v[j] = isos[j];
+        set->ceil[j] = (int32_t)(c < -1e6 ? -1e6 : (c > 1e6 ? 1e6 : c));
         set->codes[j] = isocast__iso_to_codes(x, isos[j]);
     }
 }

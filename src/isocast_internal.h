@@ -256,6 +256,7 @@ static inline int isocast__range_hits(isocast__range r, isocast__iso_codes c)
 typedef struct isocast__isoset {
     int      n;
     double   v[ISOCAST__MAX_ISOS];
+    int32_t  ceil[ISOCAST__MAX_ISOS];     /* ceil(v), clamped: the integer samples' cull */
     isocast__iso_codes codes[ISOCAST__MAX_ISOS];
 } isocast__isoset;
 
@@ -397,6 +398,28 @@ typedef struct isocast__hit {
     int      ref;                 /* the class the crossing left */
 } isocast__hit;
 
+/* Local coordinate of the ray at t in the cell starting at c along axis a,
+ * snapped to the face when t is that face's crossing time. */
+static inline double isocast__local_coord(const isocast__ray *ray, int a, uint32_t c, double t)
+{
+    double u;
+    if (!ray->zero[a]) {
+        if (((double)c - ray->o[a]) * ray->inv[a] == t) return 0.0;
+        if (((double)c + 1.0 - ray->o[a]) * ray->inv[a] == t) return 1.0;
+    }
+    u = ray->o[a] + t * ray->d[a] - (double)c;
+    return u < 0.0 ? 0.0 : (u > 1.0 ? 1.0 : u);
+}
+
+/* 1 unless a corner is NaN or infinite. */
+static inline int isocast__cell_all_finite(const double c[8])
+{
+    double z = 0.0;
+    int i;
+    for (i = 0; i < 8; i++) z += c[i] * 0.0;   /* NaN for NaN or Inf corners, 0 otherwise */
+    return z == 0.0;
+}
+
 /* Re-solves a hit's cell at the exact level in double: a tight t and err for
  * the origins of secondary rays, whatever level found the hit. */
 void isocast__refine_hit(isocast__hit *hit);
@@ -424,7 +447,7 @@ int isocast__ray_restart(const isocast__trace_ctx *ctx, isocast__ray *ray, doubl
  * cell domain entirely.  tmin/tmax bound the world ray parameter.           */
 int isocast__ray_setup(const isocast__trace_ctx *ctx, const double org[3], const double dir[3],
                        double tmin, double tmax, isocast__ray *ray);
-/* One block's octree and cells over [t0, t1] (its slab interval). */
+/* walk.c: one block's candidate cells over [t0, t1] (its slab interval). */
 int isocast__trace_block(const isocast__trace_ctx *ctx, const isocast__ray *ray, uint64_t id,
                          const uint32_t origin[3], double t0, double t1, isocast__hit *hit);
 /* The standard method: BONO tree, block octrees, cells, front to back. */

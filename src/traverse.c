@@ -9,7 +9,7 @@
  * lets a traversal that starts at a listed block (hybrid mode) reproduce the
  * standard traversal exactly.  Zero-length intervals are never entered.
  * Axes with d == 0 (either sign) are never crossed; the ray lies in cell
- * cc[a] along them.                                                        */
+ * cc[a] along them.  Inside a block the cells are walked by walk.c.        */
 #include "isocast_internal.h"
 
 #include <string.h>
@@ -55,88 +55,20 @@ static int split_segments(const isocast__ray *ray, const int has[3], const doubl
     return n;
 }
 
-/* Local coordinate of the ray at t in the cell starting at c along axis a,
- * snapped to the face when t is that face's crossing time. */
-static double local_coord(const isocast__ray *ray, int a, uint32_t c, double t)
-{
-    double u;
-    if (!ray->zero[a]) {
-        if (((double)c - ray->o[a]) * ray->inv[a] == t) return 0.0;
-        if (((double)c + 1.0 - ray->o[a]) * ray->inv[a] == t) return 1.0;
-    }
-    u = ray->o[a] + t * ray->d[a] - (double)c;
-    return u < 0.0 ? 0.0 : (u > 1.0 ? 1.0 : u);
-}
-
-static int cell_all_finite(const double c[8])
-{
-    double z = 0.0;
-    int i;
-    for (i = 0; i < 8; i++) z += c[i] * 0.0;   /* NaN for NaN or Inf corners, 0 otherwise */
-    return z == 0.0;
-}
-
-/* ---- the template, for one isovalue and for several --------------------------- */
-#define ISOCAST__MULTI 0
+/* ---- the BONO walk, for one isovalue and for several ---------------------------- */
 #define FN(name) name##_single
 #define RANGE_HITS(r) isocast__range_hits((r), ctx->isos.codes[0])
-#define NIBS isocast__iso_nibbles
-#define NIBS_INIT(n, br) ((n) = isocast__iso_to_nibbles((br), ctx->isos.codes[0]))
-#define NIB_HITS(nib, n) isocast__nibble_hits((nib), *(n))
 #include "traverse_impl.h"
-#undef ISOCAST__MULTI
 #undef FN
 #undef RANGE_HITS
-#undef NIBS
-#undef NIBS_INIT
-#undef NIB_HITS
 
-/* Several isovalues: a block's nibble intervals per isovalue, computed once per block. */
-typedef struct multi_nibbles { isocast__iso_nibbles n[ISOCAST__MAX_ISOS]; } multi_nibbles;
-
-static void multi_nibbles_init(const isocast__trace_ctx *ctx, multi_nibbles *m, isocast__range br)
-{
-    int j;
-    for (j = 0; j < ctx->isos.n; j++) m->n[j] = isocast__iso_to_nibbles(br, ctx->isos.codes[j]);
-}
-
-static int multi_nibble_hits(const isocast__trace_ctx *ctx, uint8_t nib, const multi_nibbles *m)
-{
-    int j;
-    for (j = 0; j < ctx->isos.n; j++)
-        if (isocast__nibble_hits(nib, m->n[j])) return 1;
-    return 0;
-}
-
-#define ISOCAST__MULTI 1
 #define FN(name) name##_multi
 #define RANGE_HITS(r) isocast__isoset_range_hits(&ctx->isos, (r))
-#define NIBS multi_nibbles
-#define NIBS_INIT(n, br) multi_nibbles_init(ctx, &(n), (br))
-#define NIB_HITS(nib, n) multi_nibble_hits(ctx, (nib), (n))
 #include "traverse_impl.h"
-#undef ISOCAST__MULTI
 #undef FN
 #undef RANGE_HITS
-#undef NIBS
-#undef NIBS_INIT
-#undef NIB_HITS
 
 /* ---- entry points: the frame's isovalue count picks the variant ---------------- */
-
-int isocast__trace_block(const isocast__trace_ctx *ctx, const isocast__ray *ray, uint64_t id,
-                         const uint32_t c[3], double t0, double t1, isocast__hit *hit)
-{
-    return ctx->isos.n > 1 ? isocast__trace_block_multi(ctx, ray, id, c, t0, t1, hit)
-                         : isocast__trace_block_single(ctx, ray, id, c, t0, t1, hit);
-}
-
-int isocast__trace_sub(const isocast__trace_ctx *ctx, const isocast__ray *ray, uint64_t id, int oct,
-                       const uint32_t c[3], double t0, double t1, isocast__hit *hit)
-{
-    return ctx->isos.n > 1 ? isocast__trace_sub_multi(ctx, ray, id, oct, c, t0, t1, hit)
-                         : isocast__trace_sub_single(ctx, ray, id, oct, c, t0, t1, hit);
-}
 
 int isocast__trace_standard(const isocast__trace_ctx *ctx, const isocast__ray *ray, isocast__hit *hit)
 {
@@ -169,10 +101,10 @@ static void start_class(const isocast__trace_ctx *ctx, isocast__ray *ray)
         if (!(q >= 0.0)) q = 0.0;
         if (q > (double)x->cells[a] - 1.0) q = (double)x->cells[a] - 1.0;
         cell[a] = (uint32_t)q;
-        p[a] = local_coord(ray, a, cell[a], ray->t0);
+        p[a] = isocast__local_coord(ray, a, cell[a], ray->t0);
     }
     isocast__load_cell(x->samples, cell[0], cell[1], cell[2], c);
-    if (isocast__type_is_float(x->samples->type) && !cell_all_finite(c)) return;
+    if (isocast__type_is_float(x->samples->type) && !isocast__cell_all_finite(c)) return;
     for (j = 0; j < ctx->isos.n; j++) {
         for (i = 0; i < 8; i++) g[i] = c[i] - ctx->isos.v[j];
         if (isocast__class_at(g, p, &ctx->solver)) ray->ref_mask |= 1u << j;
