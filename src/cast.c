@@ -15,23 +15,36 @@
 
 #include <string.h>
 
-static int cast_list(const isocast__trace_ctx *ctx, const isocast__ray *ray, const isocast__entry *entries,
-                     uint32_t n, int full, isocast__hit *hit, isocast__hybrid_counters *hc)
+/* Decodes a packet's n list entries once for its rays: box, origin, block. */
+static void decode_list(const isocast_index *x, const isocast__entry *entries, uint32_t n, isocast__listed *out)
 {
-    const isocast_index *x = ctx->index;
-    double t_last = ray->t0;
     uint32_t i;
     for (i = 0; i < n; i++) {
         uint32_t b[3], lo[3], hi[3];
-        int sub = isocast__entry_sub(entries[i]);
-        uint64_t id;
-        double ta, tb;
+        int a;
+        out[i].sub = isocast__entry_sub(entries[i]);
         isocast__entry_block(entries[i], b);
-        isocast__entry_box(x, b, sub - 1, lo, hi);
-        if (!isocast__ray_box(ray, lo, hi, &ta, &tb)) continue;
-        id = isocast__block_id(x, b[0], b[1], b[2]);
-        if (sub == 0 ? isocast__trace_block(ctx, ray, id, lo, ta, tb, hit)
-                     : isocast__trace_sub(ctx, ray, id, sub - 1, lo, ta, tb, hit))
+        isocast__entry_box(x, b, out[i].sub - 1, lo, hi);
+        out[i].id = isocast__block_id(x, b[0], b[1], b[2]);
+        for (a = 0; a < 3; a++) {
+            out[i].org[a] = lo[a];
+            out[i].lo[a] = (double)lo[a];
+            out[i].hi[a] = (double)hi[a];
+        }
+    }
+}
+
+static int cast_list(const isocast__trace_ctx *ctx, const isocast__ray *ray, const isocast__listed *entries,
+                     uint32_t n, int full, isocast__hit *hit, isocast__hybrid_counters *hc)
+{
+    double t_last = ray->t0;
+    uint32_t i;
+    for (i = 0; i < n; i++) {
+        const isocast__listed *e = &entries[i];
+        double ta, tb;
+        if (!isocast__ray_box_d(ray, e->lo, e->hi, &ta, &tb)) continue;
+        if (e->sub == 0 ? isocast__trace_block(ctx, ray, e->id, e->org, ta, tb, hit)
+                        : isocast__trace_sub(ctx, ray, e->id, e->sub - 1, e->org, ta, tb, hit))
             return 1;
         t_last = tb;
     }
@@ -80,7 +93,7 @@ static void shade_base(const isocast__frame *f, size_t i, const isocast__hit *hi
 /* The first crossing from the ray's start: the packet's list in hybrid mode,
  * else the standard traversal. */
 static int trace_primary(const isocast__frame *f, const isocast__trace_ctx *ctx, isocast__slot *slot,
-                         const isocast__ray *ray, const isocast__entry *entries, uint32_t n, isocast__hit *hit)
+                         const isocast__ray *ray, const isocast__listed *entries, uint32_t n, isocast__hit *hit)
 {
     if (f->plan.mode != ISOCAST_MODE_HYBRID) return isocast__trace_standard(ctx, ray, hit);
     if (n == 0) return 0;
@@ -106,10 +119,7 @@ static int cap_hit(const isocast__frame *f, const isocast__trace_ctx *ctx, const
     hit->surface = best;
     hit->cap = ray->clip_entry;
     for (a = 0; a < 3; a++) {
-        double q = floor(ray->o[a] + ray->t0 * ray->d[a]);
-        if (!(q >= 0.0)) q = 0.0;
-        if (q > (double)f->index->cells[a] - 1.0) q = (double)f->index->cells[a] - 1.0;
-        hit->cell[a] = (uint32_t)q;
+        hit->cell[a] = (uint32_t)isocast__floor_clamp(ray->o[a] + ray->t0 * ray->d[a], (double)f->index->cells[a] - 1.0);
     }
     return 1;
 }
@@ -118,7 +128,7 @@ static int cap_hit(const isocast__frame *f, const isocast__trace_ctx *ctx, const
  * composited front to back (trace -> shade -> composite), fog. */
 static void shade_layers(const isocast__frame *f, const isocast__trace_ctx *ctx, isocast__slot *slot, size_t i,
                          uint32_t px, uint32_t py, isocast__ray *ray, isocast__hit *hit, const double org[3],
-                         const double dir[3], const isocast__entry *entries, uint32_t n)
+                         const double dir[3], const isocast__listed *entries, uint32_t n)
 {
     const isocast__plan *p = &f->plan;
     const isocast__framebuffer *fb = &f->fb;
@@ -160,26 +170,17 @@ static void clear_pixel(const isocast__frame *f, size_t i, uint32_t py)
     isocast__fb_clear_pixel(&f->fb, i, bg);
 }
 
-/* One primary ray: the standard traversal, or the packet's list in hybrid mode. */
+/* One primary ray: the standard traversal, or its packet's decoded list of
+ * n entries in hybrid mode. */
 static void cast_pixel(const isocast__frame *f, isocast__trace_ctx *ctx, isocast__slot *slot, uint32_t px,
-                       uint32_t py)
+                       uint32_t py, const isocast__listed *entries, uint32_t n)
 {
     const isocast__plan *p = &f->plan;
     size_t i = (size_t)py * p->width + px;
-    const isocast__entry *entries = NULL;
-    uint32_t n = 0;
     double org[3], dir[3];
     isocast__ray ray;
     isocast__hit hit;
     int found;
-    if (p->mode == ISOCAST_MODE_HYBRID) {
-        const isocast__lists *l = &f->lists;
-        size_t pk = (size_t)(py / l->packet) * l->pw + px / l->packet;
-        n = l->count[pk];
-        /* no ray at all, unless a cut face may show where no surface was listed */
-        if (n == 0 && !p->st.cap) { clear_pixel(f, i, py); return; }
-        entries = l->entries + pk * l->k;
-    }
     isocast__camera_ray(&p->cam, px, py, org, dir);
     if (!isocast__ray_setup(ctx, org, dir, 0.0, INFINITY, &ray)) {
         clear_pixel(f, i, py);
@@ -198,12 +199,41 @@ static void cast_pixel(const isocast__frame *f, isocast__trace_ctx *ctx, isocast
     else shade_layers(f, ctx, slot, i, px, py, &ray, &hit, org, dir, entries, n);
 }
 
-void isocast__cast_tile(const isocast__frame *f, isocast__trace_ctx *ctx, isocast__slot *slot, uint32_t tile)
+/* The pixels [x0, x1) x [y0, y1) of one packet (or of a standard-mode tile). */
+static void cast_rect(const isocast__frame *f, isocast__trace_ctx *ctx, isocast__slot *slot, uint32_t x0,
+                      uint32_t y0, uint32_t x1, uint32_t y1, const isocast__listed *entries, uint32_t n)
+{
+    uint32_t px, py;
+    for (py = y0; py < y1; py++)
+        for (px = x0; px < x1; px++) cast_pixel(f, ctx, slot, px, py, entries, n);
+}
+
+void isocast__cast_tile(const isocast__frame *f, isocast__trace_ctx *ctx, isocast__slot *slot,
+                        isocast__listed *listed, uint32_t tile)
 {
     const isocast__plan *p = &f->plan;
-    uint32_t T = p->tile, x0 = (tile % p->tiles_x) * T, y0 = (tile / p->tiles_x) * T, x1, y1, px, py;
+    const isocast__lists *l = &f->lists;
+    uint32_t T = p->tile, x0 = (tile % p->tiles_x) * T, y0 = (tile / p->tiles_x) * T, x1, y1, qx, qy;
     x1 = x0 + T < p->width ? x0 + T : p->width;
     y1 = y0 + T < p->height ? y0 + T : p->height;
-    for (py = y0; py < y1; py++)
-        for (px = x0; px < x1; px++) cast_pixel(f, ctx, slot, px, py);
+    if (p->mode != ISOCAST_MODE_HYBRID) {
+        cast_rect(f, ctx, slot, x0, y0, x1, y1, NULL, 0);
+        return;
+    }
+    /* packet by packet (tiles hold whole packets): each list decoded once */
+    for (qy = y0; qy < y1; qy += l->packet)
+        for (qx = x0; qx < x1; qx += l->packet) {
+            size_t pk = (size_t)(qy / l->packet) * l->pw + qx / l->packet;
+            uint32_t n = l->count[pk];
+            uint32_t ex = qx + l->packet < x1 ? qx + l->packet : x1, ey = qy + l->packet < y1 ? qy + l->packet : y1;
+            if (n == 0 && !p->st.cap) {
+                /* no ray at all, unless a cut face may show where no surface was listed */
+                uint32_t px, py;
+                for (py = qy; py < ey; py++)
+                    for (px = qx; px < ex; px++) clear_pixel(f, (size_t)py * p->width + px, py);
+                continue;
+            }
+            decode_list(f->index, l->entries + pk * l->k, n, listed);
+            cast_rect(f, ctx, slot, qx, qy, ex, ey, listed, n);
+        }
 }

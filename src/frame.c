@@ -38,7 +38,8 @@ static void thread_ctx(const isocast__frame *f, isocast__slot *slot, isocast__tr
 /* One tile, and its progress (worker 0 reports). */
 static void do_tile(isocast__frame *f, isocast__trace_ctx *ctx, isocast__slot *slot, uint32_t thread, uint32_t tile)
 {
-    isocast__cast_tile(f, ctx, slot, tile);
+    isocast__cast_tile(f, ctx, slot, f->plan.mode == ISOCAST_MODE_HYBRID ? f->listed + (size_t)thread * f->plan.k : NULL,
+                       tile);
     __atomic_fetch_add(&f->tiles_done, 1u, __ATOMIC_RELEASE);
     if (thread == 0) isocast__frame_progress(f, 0);
 }
@@ -140,6 +141,12 @@ static isocast_status prepare(isocast__frame *f)
     if (p->mode != ISOCAST_MODE_HYBRID) return ISOCAST_OK;
     st = isocast__lists_reserve(&f->lists, p->width, p->height, p->packet, p->k);
     if (st == ISOCAST_OK) st = isocast__schedule_tiles(&f->sched, p->tiles_x, p->tiles_y, p->curve);
+    if (st == ISOCAST_OK && f->listed_capacity < (size_t)p->threads * p->k) {
+        isocast__listed *l = (isocast__listed *)realloc(f->listed, (size_t)p->threads * p->k * sizeof *l);
+        if (!l) return isocast__fail(ISOCAST_ERR_OUT_OF_MEMORY, "decoded packet lists");
+        f->listed = l;
+        f->listed_capacity = (size_t)p->threads * p->k;
+    }
     return st;
 }
 
@@ -233,5 +240,6 @@ void isocast__frame_free(isocast__frame *f)
     isocast__schedule_free(&f->sched);
     isocast__fb_free(&f->fb);
     free(f->slots);
+    free(f->listed);
     memset(f, 0, sizeof *f);
 }

@@ -112,6 +112,16 @@ static inline void isocast__load_cell(const isocast__samples *s, uint32_t x, uin
     }
 }
 
+/* floor(q) clamped to [0, hi] (hi a non-negative integer; NaN gives 0),
+ * without libm: for 0 <= q < hi truncation is floor, and anything below 0
+ * or at or above hi clamps anyway.  (Without SSE4.1 floor() is ~20 instructions.) */
+static inline double isocast__floor_clamp(double q, double hi)
+{
+    if (!(q >= 0.0)) return 0.0;
+    if (!(q < hi)) return hi;
+    return (double)(int64_t)q;
+}
+
 static inline int isocast__type_is_float(int type)
 {
     return type == ISOCAST_SCALAR_F32 || type == ISOCAST_SCALAR_F64;
@@ -456,6 +466,29 @@ int isocast__trace_standard(const isocast__trace_ctx *ctx, const isocast__ray *r
 /* Slab interval of the index-space box [lo, hi] (cells) within [ray->t0, ray->t1];
  * the same plane formula as the subdivision, so the result is bit-identical. */
 int isocast__ray_box(const isocast__ray *ray, const uint32_t lo[3], const uint32_t hi[3], double *ta, double *tb);
+/* The same with the box's integer corners given as doubles (decoded once). */
+static inline int isocast__ray_box_d(const isocast__ray *ray, const double lo[3], const double hi[3], double *ta,
+                                     double *tb)
+{
+    double t0 = ray->t0, t1 = ray->t1;
+    int a;
+    for (a = 0; a < 3; a++) {
+        double tn, tf;
+        if (ray->zero[a]) {
+            /* never crossed: the ray lies in cell cc[a] along this axis */
+            if ((double)ray->cc[a] < lo[a] || (double)ray->cc[a] >= hi[a]) return 0;
+            continue;
+        }
+        tn = (lo[a] - ray->o[a]) * ray->inv[a];
+        tf = (hi[a] - ray->o[a]) * ray->inv[a];
+        if (ray->d[a] < 0.0) { double t = tn; tn = tf; tf = t; }
+        if (tn > t0) t0 = tn;
+        if (tf < t1) t1 = tf;
+    }
+    *ta = t0;
+    *tb = t1;
+    return t1 > t0;
+}
 /* A half-size child (octant oct, origin in cells) of a block: a 4^3 node (B = 8)
  * or a 2^3 leaf (B = 4). */
 int isocast__trace_sub(const isocast__trace_ctx *ctx, const isocast__ray *ray, uint64_t id, int oct,

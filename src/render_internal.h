@@ -137,6 +137,14 @@ void isocast__plan_describe(const isocast__settings *s, isocast_frame_plan *out)
 isocast_status isocast__plan_frame(isocast__plan *p, const isocast__settings *s, const isocast_index *x);
 
 /* ---- frame.c: one frame on the pool ---------------------------------------------- */
+/* A listed entry decoded once per packet, for the packet's rays (cast.c). */
+typedef struct isocast__listed {
+    double   lo[3], hi[3];      /* its box in cells (integers), for the slab test */
+    uint32_t org[3];            /* its origin in cells */
+    uint64_t id;                /* the block */
+    int      sub;               /* 0: the whole block, 1 + oct: its half-size child */
+} isocast__listed;
+
 typedef struct isocast__slot {
     isocast__counters count;
     isocast__hybrid_counters hybrid;
@@ -161,6 +169,8 @@ typedef struct isocast__frame {
     isocast__framebuffer fb;
     isocast__lists       lists;
     isocast__schedule    sched;
+    isocast__listed     *listed;       /* per thread: k decoded entries */
+    size_t               listed_capacity;
     /* this frame */
     uint32_t             next_tile, tiles_done, next_group;   /* atomic */
     uint32_t             last_progress;
@@ -179,8 +189,10 @@ void isocast__frame_free(isocast__frame *f);
 
 /* ---- cast.c: Phase II per tile ---------------------------------------------------- */
 /* Every pixel of `tile` (row-major tile index): its primary ray, cut face,
- * translucent layers, shading and channels. */
-void isocast__cast_tile(const isocast__frame *f, isocast__trace_ctx *ctx, isocast__slot *slot, uint32_t tile);
+ * translucent layers, shading and channels.  `listed` holds k entries of
+ * scratch for the thread (hybrid mode). */
+void isocast__cast_tile(const isocast__frame *f, isocast__trace_ctx *ctx, isocast__slot *slot,
+                        isocast__listed *listed, uint32_t tile);
 
 /* ---- shade.c: one hit -> colour ----------------------------------------------------- */
 /* The one 8-bit quantiser: clamp to [0, 1], round to nearest. */

@@ -16,8 +16,7 @@ static int value_at(const isocast_index *x, const double p[3], double *out)
         double q = p[a], f;
         if (q < 0.0) q = 0.0;
         if (q > (double)x->cells[a]) q = (double)x->cells[a];
-        f = floor(q);
-        if (f > (double)x->cells[a] - 1.0) f = (double)x->cells[a] - 1.0;
+        f = isocast__floor_clamp(q, (double)x->cells[a] - 1.0);
         cell[a] = (uint32_t)f;
         l[a] = q - f;
     }

@@ -96,10 +96,8 @@ static void start_class(const isocast__trace_ctx *ctx, isocast__ray *ray)
     ray->ref_inside = 0;
     ray->ref_mask = 0;
     for (a = 0; a < 3; a++) {
-        double q = floor(ray->o[a] + ray->t0 * ray->d[a]);
-        if (ray->zero[a]) q = (double)ray->cc[a];
-        if (!(q >= 0.0)) q = 0.0;
-        if (q > (double)x->cells[a] - 1.0) q = (double)x->cells[a] - 1.0;
+        double q = ray->zero[a] ? (double)ray->cc[a]
+                                : isocast__floor_clamp(ray->o[a] + ray->t0 * ray->d[a], (double)x->cells[a] - 1.0);
         cell[a] = (uint32_t)q;
         p[a] = isocast__local_coord(ray, a, cell[a], ray->t0);
     }
@@ -231,23 +229,9 @@ void isocast__entry_box(const isocast_index *x, const uint32_t b[3], int oct, ui
 
 int isocast__ray_box(const isocast__ray *ray, const uint32_t lo[3], const uint32_t hi[3], double *ta, double *tb)
 {
-    double t0 = ray->t0, t1 = ray->t1;
+    double l[3], h[3];
     int a;
-    for (a = 0; a < 3; a++) {
-        double tn, tf;
-        if (ray->zero[a]) {
-            /* never crossed: the ray lies in cell cc[a] along this axis */
-            if (ray->cc[a] < (int32_t)lo[a] || ray->cc[a] >= (int32_t)hi[a]) return 0;
-            continue;
-        }
-        tn = ((double)lo[a] - ray->o[a]) * ray->inv[a];
-        tf = ((double)hi[a] - ray->o[a]) * ray->inv[a];
-        if (ray->d[a] < 0.0) { double t = tn; tn = tf; tf = t; }
-        if (tn > t0) t0 = tn;
-        if (tf < t1) t1 = tf;
-    }
-    *ta = t0;
-    *tb = t1;
-    return t1 > t0;
+    for (a = 0; a < 3; a++) { l[a] = (double)lo[a]; h[a] = (double)hi[a]; }
+    return isocast__ray_box_d(ray, l, h, ta, tb);
 }
 

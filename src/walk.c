@@ -85,13 +85,18 @@ static inline uint32_t walk_start(const isocast__ray *ray, int a, uint32_t lo, u
     return j;
 }
 
-/* When the ray leaves cell c along axis a through a plane inside the box;
- * +inf if it does not (the box's own exit ends the walk). */
-static inline double walk_next(const isocast__ray *ray, int a, uint32_t c, uint32_t lo, uint32_t hi)
+/* The local coordinate of the ray at t along axis a in cell c, whose faces
+ * it crosses at flo and fhi: snapped to the face at a crossing (as
+ * isocast__local_coord, with the crossing times the walk has already). */
+static inline double walk_local(const isocast__ray *ray, int a, uint32_t c, double flo, double fhi, double t)
 {
-    if (ray->zero[a]) return INFINITY;
-    if (ray->d[a] > 0.0) return c + 1 < hi ? ((double)(c + 1) - ray->o[a]) * ray->inv[a] : INFINITY;
-    return c > lo ? ((double)c - ray->o[a]) * ray->inv[a] : INFINITY;
+    double u;
+    if (!ray->zero[a]) {
+        if (flo == t) return 0.0;
+        if (fhi == t) return 1.0;
+    }
+    u = ray->o[a] + t * ray->d[a] - (double)c;
+    return u < 0.0 ? 0.0 : (u > 1.0 ? 1.0 : u);
 }
 
 /* ---- the variants -------------------------------------------------------------- */

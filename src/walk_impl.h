@@ -39,7 +39,7 @@ static inline void FN(load)(const isocast__samples *s, const uint32_t c[3], SAMP
  * equal operands), so it agrees with the solver's g = c - iso; for integer
  * samples iso is replaced by ceil(iso), exact for every integer range. */
 static inline int FN(cell)(const isocast__trace_ctx *ctx, const isocast__ray *ray, const uint32_t cell[3],
-                           double ta, double tb, isocast__hit *hit)
+                           double ta, double tb, const double flo[3], const double fhi[3], isocast__hit *hit)
 {
     const isocast_index *x = ctx->index;
     double g[8], a[3], e[3];
@@ -62,8 +62,8 @@ static inline int FN(cell)(const isocast__trace_ctx *ctx, const isocast__ray *ra
         if (ref ? lo >= 0.0 : hi < 0.0) continue;
         if (!axes_done) {
             for (i = 0; i < 3; i++) {
-                a[i] = isocast__local_coord(ray, i, cell[i], ta);
-                e[i] = isocast__local_coord(ray, i, cell[i], tb);
+                a[i] = walk_local(ray, i, cell[i], flo[i], fhi[i], ta);
+                e[i] = walk_local(ray, i, cell[i], flo[i], fhi[i], tb);
             }
             axes_done = 1;
         }
@@ -106,8 +106,8 @@ static inline int FN(cell)(const isocast__trace_ctx *ctx, const isocast__ray *ra
 #endif
     for (i = 0; i < 8; i++) g[i] = (double)v[i] - iso;
     for (i = 0; i < 3; i++) {
-        a[i] = isocast__local_coord(ray, i, cell[i], ta);
-        e[i] = isocast__local_coord(ray, i, cell[i], tb);
+        a[i] = walk_local(ray, i, cell[i], flo[i], fhi[i], ta);
+        e[i] = walk_local(ray, i, cell[i], flo[i], fhi[i], tb);
     }
     ch.evals = 0;
     i = isocast__intersect_cell(g, a, e, ray->ref_inside, &ctx->solver, &ch);
@@ -142,16 +142,19 @@ static int FN(walk)(const isocast__trace_ctx *ctx, const isocast__ray *ray, cons
 {
     const isocast_index *x = ctx->index;
     uint32_t c[3], hi[3];
-    double tn[3];
-    int32_t step[3];
+    double tn[3], flo[3], fhi[3];
     double ts = t0;
     int a;
     ctx->count->steps++;
     for (a = 0; a < 3; a++) {
         hi[a] = lo[a] + (1u << e_log2) < x->cells[a] ? lo[a] + (1u << e_log2) : x->cells[a];
         c[a] = walk_start(ray, a, lo[a], hi[a], t0);
-        step[a] = ray->d[a] > 0.0 ? 1 : -1;
-        tn[a] = walk_next(ray, a, c[a], lo[a], hi[a]);
+        tn[a] = INFINITY;
+        if (ray->zero[a]) continue;
+        flo[a] = ((double)c[a] - ray->o[a]) * ray->inv[a];
+        fhi[a] = ((double)c[a] + 1.0 - ray->o[a]) * ray->inv[a];
+        if (ray->d[a] > 0.0) { if (c[a] + 1 < hi[a]) tn[a] = fhi[a]; }
+        else if (c[a] > lo[a]) tn[a] = flo[a];
     }
     for (;;) {
         double te = tn[0] < tn[1] ? tn[0] : tn[1];
@@ -159,14 +162,24 @@ static int FN(walk)(const isocast__trace_ctx *ctx, const isocast__ray *ray, cons
         te = tn[2] < te ? tn[2] : te;
         if (!(te < t1)) te = t1;
         bit = (c[0] - lo[0]) + ((c[1] - lo[1]) << e_log2) + ((c[2] - lo[2]) << (2 * e_log2));
-        if (te > ts && ((m[bit >> 6] >> (bit & 63u)) & 1u) && FN(cell)(ctx, ray, c, ts, te, hit)) return 1;
+        if (te > ts && ((m[bit >> 6] >> (bit & 63u)) & 1u) && FN(cell)(ctx, ray, c, ts, te, flo, fhi, hit))
+            return 1;
         if (te >= t1) return 0;
         ctx->count->steps++;
-        for (a = 0; a < 3; a++)
-            if (tn[a] == te) {
-                c[a] = (uint32_t)((int32_t)c[a] + step[a]);
-                tn[a] = walk_next(ray, a, c[a], lo[a], hi[a]);
+        for (a = 0; a < 3; a++) {
+            if (tn[a] != te) continue;
+            if (ray->d[a] > 0.0) {                   /* up through face c + 1 */
+                c[a]++;
+                flo[a] = fhi[a];
+                fhi[a] = ((double)c[a] + 1.0 - ray->o[a]) * ray->inv[a];
+                tn[a] = c[a] + 1 < hi[a] ? fhi[a] : INFINITY;
+            } else {                                 /* down through face c */
+                c[a]--;
+                fhi[a] = flo[a];
+                flo[a] = ((double)c[a] - ray->o[a]) * ray->inv[a];
+                tn[a] = c[a] > lo[a] ? flo[a] : INFINITY;
             }
+        }
         ts = te;
     }
 }
@@ -179,7 +192,8 @@ static int FN(block)(const isocast__trace_ctx *ctx, const isocast__ray *ray, uin
     const isocast_index *x = ctx->index;
     uint64_t m[8];
     if (!BLOCK_MASK(ctx, id, m)) return 0;
-    return FN(walk)(ctx, ray, lo, (int)x->block_log2, m, t0, t1, hit);
+    if (x->block == 4) return FN(walk)(ctx, ray, lo, 2, m, t0, t1, hit);
+    return FN(walk)(ctx, ray, lo, 3, m, t0, t1, hit);
 }
 
 /* A half-size child (octant oct, origin lo in cells) of a block: a 4^3 node
