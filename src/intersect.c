@@ -9,6 +9,8 @@
  * lerp form, so two cells agree bit for bit on their shared face.           */
 #include "isocast_internal.h"
 
+#include <float.h>
+
 #define REAL double
 #define FN(name) name##_d
 #include "intersect_impl.h"
@@ -44,42 +46,57 @@ int isocast__level_of_solver(int method, int steps)
     return 0;
 }
 
-/* The corners in float.  The isovalue is already subtracted in double.
- * Outside 2^-60..2^60 the float cubic's squares would underflow or overflow,
- * so such corners are first scaled by a power of two that brings the largest
- * near 1: no sign and no root changes. */
-static inline void corners_to_float(const double g[8], float gf[8])
+/* The corners in float, or 0 when the cell must be solved in double.  The
+ * isovalue is already subtracted in double.  The largest intermediate of the
+ * float solve is the discriminant of g' in the extrema step: with M the
+ * largest |corner| every cubic coefficient is below 24 M along a segment of
+ * the unit cell, so disc < 2^13 M^2, which stays finite in float for
+ * M < 2^57; the smallest terms must stay normal for M > 2^-50.  Outside
+ * [2^-50, 2^56] the corners are scaled by a power of two that brings M near
+ * 1 (no sign and no root changes).  A non-zero corner that would still
+ * become zero or subnormal in float (a range of more than 2^100 in one cell)
+ * cannot keep its class: such cells are solved in double. */
+static inline int corners_to_float(const double g[8], float gf[8])
 {
-    double m = 0.0;
+    double m = 0.0, least = INFINITY, scale;
     int i, ex;
-    for (i = 0; i < 8; i++) if (fabs(g[i]) > m) m = fabs(g[i]);
-    if (m > 0x1p-60 && m < 0x1p60) {
-        for (i = 0; i < 8; i++) gf[i] = (float)g[i];     /* the common case: safe as it is */
-    } else {
-        double scale;
-        (void)frexp(m, &ex);
-        scale = m > 0.0 ? ldexp(1.0, -ex) : 1.0;
-        for (i = 0; i < 8; i++) gf[i] = (float)(g[i] * scale);
+    for (i = 0; i < 8; i++) {
+        double v = fabs(g[i]);
+        m = v > m ? v : m;
+        least = v < least ? v : least;
     }
+    if (m >= 0x1p-50 && m <= 0x1p56 && least >= (double)FLT_MIN) {
+        for (i = 0; i < 8; i++) gf[i] = (float)g[i];     /* the common case: safe as it is */
+        return 1;
+    }
+    /* rare: zero corners, huge or tiny values */
+    scale = 1.0;
+    if (m > 0.0 && !(m >= 0x1p-50 && m <= 0x1p56)) {
+        (void)frexp(m, &ex);
+        scale = ldexp(1.0, -ex);
+    }
+    for (i = 0; i < 8; i++) {
+        double v = g[i] * scale;
+        if (v != 0.0 && !(fabs(v) >= (double)FLT_MIN)) return 0;
+        gf[i] = (float)v;
+    }
+    return 1;
 }
 
 int isocast__class_at(const double g[8], const double p[3], const isocast__solver *sv)
 {
-    if (sv->precision == ISOCAST_PRECISION_FLOAT) {
-        float gf[8];
-        corners_to_float(g, gf);
+    float gf[8];
+    if (sv->precision == ISOCAST_PRECISION_FLOAT && corners_to_float(g, gf))
         return trilerp_f(gf, (float)p[0], (float)p[1], (float)p[2]) >= 0.0f;
-    }
     return trilerp_d(g, p[0], p[1], p[2]) >= 0.0;
 }
 
 int isocast__intersect_cell(const double g[8], const double a[3], const double e[3], int ref_inside,
                             const isocast__solver *sv, isocast__cell_hit *hit)
 {
-    if (sv->precision == ISOCAST_PRECISION_FLOAT) {
-        float gf[8], af[3], ef[3];
+    float gf[8], af[3], ef[3];
+    if (sv->precision == ISOCAST_PRECISION_FLOAT && corners_to_float(g, gf)) {
         int i;
-        corners_to_float(g, gf);
         for (i = 0; i < 3; i++) { af[i] = (float)a[i]; ef[i] = (float)e[i]; }
         return solve_f(gf, af, ef, ref_inside, sv, hit);
     }

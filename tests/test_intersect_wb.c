@@ -3,6 +3,7 @@
 #include "testutil.h"
 #include "isocast_internal.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -232,12 +233,93 @@ static void start_on_the_surface(void **state)
     assert_true(tried > 1000);
 }
 
+/* Float solves that cannot hold a cell's range: seven corners -1e-50 and one
+ * +1 (iso 0).  In float the seven round to -0.0, which is inside (f >= iso),
+ * though every point of the three faces through corner 0 is outside; such
+ * cells are solved in double.  A segment in the face z = 0 (all outside)
+ * starting outside must find no crossing, and the class there is outside. */
+static void float_underflow_keeps_the_class(void **state)
+{
+    const double g[8] = {-1e-50, -1e-50, -1e-50, -1e-50, -1e-50, -1e-50, -1e-50, 1.0};
+    static const int levels[3] = {ISOCAST_ACCURACY_FAST, ISOCAST_ACCURACY_BALANCED, ISOCAST_ACCURACY_EXACT};
+    uint64_t seed = 99;
+    int lv, k;
+    (void)state;
+    for (lv = 0; lv < 3; lv++)
+        for (k = 0; k < 200; k++) {
+            isocast__solver sv;
+            isocast__cell_hit ch;
+            double a[3], e[3];
+            a[0] = tu_uniform(&seed); a[1] = tu_uniform(&seed); a[2] = 0.0;
+            e[0] = tu_uniform(&seed); e[1] = tu_uniform(&seed); e[2] = 0.0;
+            isocast__solver_for_level(&sv, levels[lv]);
+            sv.precision = ISOCAST_PRECISION_FLOAT;
+            assert_int_equal(isocast__class_at(g, a, &sv), 0);
+            if (isocast__intersect_cell(g, a, e, 0, &sv, &ch))
+                fail_msg("level %d: a crossing at s = %g in the all-outside face z = 0", levels[lv], ch.s);
+        }
+}
+
+/* Magnitudes where the float solve's squares overflow or underflow unless the
+ * corners are scaled: c000 = c111 = -m, c100 = c010 = c001 = +m, the rest 0
+ * (B = 18 m in the extrema step), for m = 2^40 .. 2^70 and 2^-70 .. 2^-40 in
+ * eighths of an octave (the unscaled float squares overflow for m in
+ * 1.02e18 .. 1.15e18, just below 2^60).
+ * The float solve must find the crossings the double solve finds (the field
+ * scales with m, so the double answers are the same at every m). */
+static void float_scaling_covers_every_magnitude(void **state)
+{
+    static const int levels[2] = {ISOCAST_ACCURACY_BALANCED, ISOCAST_ACCURACY_EXACT};
+    int e4, lv, k, compared = 0;
+    (void)state;
+    for (e4 = -560; e4 <= 560; e4++) {
+        double m, g[8];
+        uint64_t seed = 7;
+        if (e4 > -320 && e4 < 320) continue;
+        m = pow(2.0, e4 / 8.0);
+        g[0] = -m; g[7] = -m; g[1] = m; g[2] = m; g[4] = m; g[3] = g[5] = g[6] = 0.0;
+        for (lv = 0; lv < 2; lv++)
+            for (k = 0; k < 300; k++) {
+                isocast__solver sf, sd;
+                isocast__cell_hit hf, hd;
+                double a[3], e[3];
+                int i, ref, got_f, got_d;
+                if (k < 64) {                        /* corner to corner: the diagonal has B = -18 m */
+                    for (i = 0; i < 3; i++) { a[i] = (k >> i) & 1; e[i] = (k >> (3 + i)) & 1; }
+                    if (k % 9 == 0 || g[k & 7] == 0.0) continue;   /* a == e, or a start on the surface */
+                } else {
+                    for (i = 0; i < 3; i++) { a[i] = tu_uniform(&seed); e[i] = tu_uniform(&seed); }
+                    a[k % 3] = 0.0;                  /* enter through a face */
+                    e[(k + 1) % 3] = 1.0;            /* leave through another */
+                }
+                isocast__solver_for_level(&sd, levels[lv]);
+                sd.precision = ISOCAST_PRECISION_DOUBLE;
+                sf = sd;
+                sf.precision = ISOCAST_PRECISION_FLOAT;
+                ref = isocast__class_at(g, a, &sd);
+                assert_int_equal(isocast__class_at(g, a, &sf), ref);
+                got_d = isocast__intersect_cell(g, a, e, ref, &sd, &hd);
+                got_f = isocast__intersect_cell(g, a, e, ref, &sf, &hf);
+                if (got_d && hd.touch) continue;     /* a tangency: resolvable to sqrt(eps) only */
+                if (got_f != got_d)
+                    fail_msg("m = %g, level %d, segment %d: float %s, double %s (s = %g)", m, levels[lv], k,
+                             got_f ? "hit" : "miss", got_d ? "hit" : "miss", got_d ? hd.s : hf.s);
+                if (got_d && fabs(hf.s - hd.s) > 1e-3)
+                    fail_msg("m = %g, level %d: float s = %.9g, double %.9g", m, levels[lv], hf.s, hd.s);
+                compared++;
+            }
+    }
+    assert_true(compared > 80000);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(trilinear_field_matches_closed_form),
         cmocka_unit_test(plane_and_start_class),
         cmocka_unit_test(start_on_the_surface),
+        cmocka_unit_test(float_underflow_keeps_the_class),
+        cmocka_unit_test(float_scaling_covers_every_magnitude),
     };
     return cmocka_run_group_tests_name("intersect", tests, NULL, NULL);
 }
