@@ -147,10 +147,17 @@ static void shade_layers(const isocast__frame *f, const isocast__trace_ctx *ctx,
         for (a = 0; a < 3; a++) acc[a] += (1.0 - acc_a) * alpha * c[a];
         acc_a += (1.0 - acc_a) * alpha;
         if (!p->st.layers || layer + 1 >= p->max_layers || acc_a >= 0.999) break;
-        /* Continue past this layer: 2 err clears the crossing found, and layers
-         * closer than 1e-4 voxel are one (rounding alone can put the restart
-         * point back on the near side of a crossing that sits on a cell face). */
-        if (!isocast__ray_restart(ctx, ray, hit->t + 2.0 * hit->err + p->layer_gap)) break;
+        /* Continue past this layer from its exact crossing: at the coarse
+         * levels err is the solver's leftover bracket (tenths of a voxel), so
+         * t + 2 err could jump over the next layer.  2 err of the refined hit
+         * clears the crossing, and layers closer than 1e-4 voxel are one
+         * (rounding alone can put the restart point back on the near side of
+         * a crossing that sits on a cell face). */
+        {
+            isocast__hit exact = *hit;
+            isocast__refine_hit(&exact);
+            if (!isocast__ray_restart(ctx, ray, exact.t + 2.0 * exact.err + p->layer_gap)) break;
+        }
         if (!trace_primary(f, ctx, slot, ray, entries, n, hit)) break;
     }
     if (fb->rgba) isocast__shade_finish(&p->shade, acc, acc_a, first.t, py, fb->rgba + 4 * i);
