@@ -159,6 +159,7 @@ static void collect_stats(isocast__frame *f, uint32_t threads)
     fs->height = f->plan.height;
     fs->num_threads = threads;
     fs->render_mode = (uint32_t)f->plan.mode;
+    fs->hybrid_k = f->plan.mode == ISOCAST_MODE_HYBRID ? f->plan.k : 0;
     for (i = 0; i < threads; i++) {
         const isocast__slot *t = &f->slots[i];
         fs->rays_cast += t->count.rays;

@@ -117,6 +117,20 @@ static void make_trace(const isocast__settings *s, const isocast_index *x, isoca
     ctx->solver.precision = s->precision;
 }
 
+/* The packet lists take packets * (k entries of 8 bytes + a 2-byte count):
+ * past ISOCAST__MAX_LIST_BYTES k is lowered (the image is exact for any k,
+ * and the frame's statistics report the k used). */
+static isocast_status bound_lists(isocast__plan *p)
+{
+    uint64_t packets = (uint64_t)((p->width + p->packet - 1) / p->packet) * ((p->height + p->packet - 1) / p->packet);
+    uint64_t fit = (ISOCAST__MAX_LIST_BYTES - 2 * packets) / (packets * sizeof(isocast__entry));
+    if (2 * packets >= ISOCAST__MAX_LIST_BYTES || fit < 1)
+        return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "%llu packet lists do not fit in %llu MiB: raise HYBRID_PACKET",
+                             (unsigned long long)packets, (unsigned long long)(ISOCAST__MAX_LIST_BYTES >> 20));
+    if (p->k > fit) p->k = (uint32_t)fit;
+    return ISOCAST_OK;
+}
+
 isocast_status isocast__plan_frame(isocast__plan *p, const isocast__settings *s, const isocast_index *x)
 {
     const double *sp = x->volume->spacing;
@@ -144,6 +158,7 @@ isocast_status isocast__plan_frame(isocast__plan *p, const isocast__settings *s,
     p->tiles_total = p->tiles_x * p->tiles_y;
     p->packet = (uint32_t)s->packet;
     p->k = (uint32_t)s->k;
+    if (s->mode == ISOCAST_MODE_HYBRID && (st = bound_lists(p)) != ISOCAST_OK) return st;
     p->curve = (uint32_t)s->curve;
     /* Adaptive block size: list half-size blocks once a block edge spans more
      * than 4 pixels (half a block then still covers a 2x2 packet).  Measured

@@ -18,6 +18,7 @@
 
 #define ISOCAST__MAX_THREADS 256
 #define ISOCAST__MAX_IMAGE 16384
+#define ISOCAST__MAX_LIST_BYTES (1ull << 32)   /* the hybrid packet lists of one frame */
 
 /* ---- framebuffer.c ------------------------------------------------------------------------ */
 typedef struct isocast__framebuffer {

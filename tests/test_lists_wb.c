@@ -128,10 +128,41 @@ static void phase1_is_conservative(void **state)
     assert_true(checked > 10000);
 }
 
+/* The packet lists are bounded before anything is allocated: a 16384^2 image
+ * with 1-pixel packets and k = 1024 would take 2 TiB; the plan lowers k so
+ * the lists fit in ISOCAST__MAX_LIST_BYTES, and leaves a small frame alone. */
+static void list_memory_is_bounded(void **state)
+{
+    isocast_volume *vol = generate(ISOCAST_GEN_SPHERE, 17, 17, 17);
+    isocast_index *x = NULL;
+    isocast__settings s;
+    isocast__plan p;
+    uint64_t packets;
+    (void)state;
+    assert_ok(isocast_index_build(&x, vol, NULL));
+    isocast__settings_init(&s, x);
+    assert_ok(isocast__settings_set_int(&s, ISOCAST_PARAM_RENDER_MODE, ISOCAST_MODE_HYBRID));
+    assert_ok(isocast__settings_set_int(&s, ISOCAST_PARAM_IMAGE_WIDTH, 16384));
+    assert_ok(isocast__settings_set_int(&s, ISOCAST_PARAM_IMAGE_HEIGHT, 16384));
+    assert_ok(isocast__settings_set_int(&s, ISOCAST_PARAM_HYBRID_PACKET, 1));
+    assert_ok(isocast__settings_set_int(&s, ISOCAST_PARAM_HYBRID_K, 1024));
+    assert_ok(isocast__plan_frame(&p, &s, x));
+    packets = 16384ull * 16384ull;
+    assert_true(p.k >= 1 && p.k < 1024);
+    assert_true(packets * (p.k * sizeof(isocast__entry) + sizeof(uint16_t)) <= ISOCAST__MAX_LIST_BYTES);
+    assert_ok(isocast__settings_set_int(&s, ISOCAST_PARAM_HYBRID_PACKET, 4));
+    assert_ok(isocast__settings_set_int(&s, ISOCAST_PARAM_HYBRID_K, 16));
+    assert_ok(isocast__plan_frame(&p, &s, x));
+    assert_int_equal(p.k, 16);
+    isocast_index_release(x);
+    isocast_volume_release(vol);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(phase1_is_conservative),
+        cmocka_unit_test(list_memory_is_bounded),
     };
     return cmocka_run_group_tests_name("lists_wb", tests, NULL, NULL);
 }

@@ -678,6 +678,11 @@ typedef struct isocast_frame_stats {
     double   time_phase2_ms;     /* ray casting and shading                  */
     double   time_total_ms;      /* render() to the DONE event               */
     uint64_t evaluations;        /* interpolant evaluations in cell solves   */
+    uint32_t hybrid_k;           /* the list bound the frame used: HYBRID_K, or
+                                    less where the lists would pass 4 GiB (the
+                                    image is exact for any k); 0 in standard
+                                    mode.  Since 0.2.                        */
+    uint32_t reserved32;
 } isocast_frame_stats;
 
 typedef struct isocast_thread_stats {

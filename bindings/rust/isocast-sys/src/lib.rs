@@ -382,6 +382,8 @@ pub struct isocast_frame_stats {
     pub time_phase2_ms: f64,
     pub time_total_ms: f64,
     pub evaluations: u64,
+    pub hybrid_k: u32,
+    pub reserved32: u32,
 }
 
 /// Set `size` to `size_of::<isocast_thread_stats>()` (`ISOCAST_THREAD_STATS_INIT`).

@@ -40,6 +40,8 @@ pub struct FrameStats {
     pub time_phase2_ms: f64,
     pub time_total_ms: f64,
     pub evaluations: u64,
+    /// The list bound the frame used (HYBRID_K, or less for huge lists); 0 in standard mode.
+    pub hybrid_k: u32,
 }
 
 /// One thread's share of the last finished frame (`isocast_thread_stats`).

@@ -291,6 +291,7 @@ impl Renderer {
             time_phase2_ms: s.time_phase2_ms,
             time_total_ms: s.time_total_ms,
             evaluations: s.evaluations,
+            hybrid_k: s.hybrid_k,
         })
     }
 
