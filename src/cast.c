@@ -71,6 +71,10 @@ static void write_hit_channels(const isocast__frame *f, size_t i, const isocast_
         int a;
         for (a = 0; a < 3; a++) fb->position[3 * i + a] = (float)(org[a] + hit->t * dir[a]);
     }
+    if (fb->position64) {
+        int a;
+        for (a = 0; a < 3; a++) fb->position64[3 * i + a] = org[a] + hit->t * dir[a];
+    }
 }
 
 static void write_normal(const isocast__framebuffer *fb, size_t i, const float n[3])

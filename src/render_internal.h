@@ -29,6 +29,7 @@ typedef struct isocast__framebuffer {
     float    *normal;
     uint32_t *cell;
     float    *position;
+    double   *position64;
     int32_t  *surface;
     uint8_t  *mask;
 } isocast__framebuffer;
@@ -36,7 +37,8 @@ typedef struct isocast__framebuffer {
 #define ISOCAST__ALL_CHANNELS (ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_COLOR) | \
     ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_DEPTH) | ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_NORMAL) | \
     ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_CELL) | ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_POSITION) | \
-    ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_SURFACE_ID) | ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_HIT_MASK))
+    ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_SURFACE_ID) | ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_HIT_MASK) | \
+    ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_POSITION64))
 
 isocast_status isocast__fb_resize(isocast__framebuffer *fb, uint32_t w, uint32_t h, int channels);
 void isocast__fb_free(isocast__framebuffer *fb);
@@ -44,8 +46,8 @@ void isocast__fb_free(isocast__framebuffer *fb);
 void isocast__fb_clear_pixel(const isocast__framebuffer *fb, size_t i, const uint8_t background[4]);
 /* The pixels of a channel, NULL if it is not held. */
 const void *isocast__fb_channel(const isocast__framebuffer *fb, isocast_channel channel);
-/* Depth as 16-bit grey: near..far hits 65535..1, no hit 0. */
-void isocast__fb_depth16(const isocast__framebuffer *fb, uint16_t *gray);
+/* Depth as a 16-bit grey PNG: near..far hits 65535..1, no hit 0. */
+isocast_status isocast__fb_write_depth_png(const isocast__framebuffer *fb, const char *path);
 
 /* ---- schedule.c: Z-ordered tiles and the paper's W/2, W/4, ... groups ---------------- */
 typedef struct isocast__schedule {

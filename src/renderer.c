@@ -234,6 +234,19 @@ isocast_status isocast_renderer_set_vec3(isocast_renderer *r, isocast_param p, i
     LOCKED(r, isocast__settings_set_vec3(&r->staged, p, v));
 }
 
+isocast_status isocast_renderer_set_vec3d(isocast_renderer *r, isocast_param p, const double *value)
+{
+    if (!value) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "value is NULL");
+    LOCKED(r, isocast__settings_set_vec3(&r->staged, p, value));
+}
+
+isocast_status isocast_renderer_get_vec3d(isocast_renderer *r, isocast_param p, double *out)
+{
+    if (!out) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "out is NULL");
+    out[0] = out[1] = out[2] = 0.0;
+    LOCKED(r, isocast__settings_get_vec3(&r->staged, p, out));
+}
+
 isocast_status isocast_renderer_get_int(isocast_renderer *r, isocast_param p, int32_t *out)
 {
     if (!out) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "out is NULL");
@@ -260,14 +273,10 @@ isocast_status isocast_renderer_get_float(isocast_renderer *r, isocast_param p, 
 
 isocast_status isocast_renderer_get_vec3(isocast_renderer *r, isocast_param p, isocast_vec3f *out)
 {
-    double v[3] = {0.0, 0.0, 0.0};
+    double v[3];
     isocast_status st;
     if (!out) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "out is NULL");
-    out->x = out->y = out->z = 0.0f;
-    if (!r) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "renderer is NULL");
-    pthread_mutex_lock(&r->lock);
-    st = isocast__settings_get_vec3(&r->staged, p, v);
-    pthread_mutex_unlock(&r->lock);
+    st = isocast_renderer_get_vec3d(r, p, v);
     out->x = (float)v[0]; out->y = (float)v[1]; out->z = (float)v[2];
     return st;
 }
@@ -457,18 +466,10 @@ isocast_status isocast_renderer_write_png(isocast_renderer *r, const char *path)
 isocast_status isocast_renderer_write_depth_png(isocast_renderer *r, const char *path)
 {
     isocast_status st;
-    uint16_t *gray;
     if (!path) return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "path is NULL");
     if ((st = lock_output(r, ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_DEPTH))) != ISOCAST_OK) return st;
-    gray = (uint16_t *)malloc((size_t)r->frame.fb.width * r->frame.fb.height * sizeof *gray + 1);
-    if (!gray) {
-        pthread_mutex_unlock(&r->lock);
-        return isocast__fail(ISOCAST_ERR_OUT_OF_MEMORY, "depth image");
-    }
-    isocast__fb_depth16(&r->frame.fb, gray);
-    st = isocast__png_write_gray16(path, r->frame.fb.width, r->frame.fb.height, gray);
+    st = isocast__fb_write_depth_png(&r->frame.fb, path);
     pthread_mutex_unlock(&r->lock);
-    free(gray);
     return st;
 }
 

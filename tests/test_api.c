@@ -1619,6 +1619,88 @@ static void param_info_matches_the_setters(void **state)
     scene_close(&s);
 }
 
+/* The hit positions of a sphere volume placed at `origin` with `spacing`,
+ * seen from a camera given in index units (through the double setters). */
+static double *placed_sphere_positions(double origin, double spacing, int w, int h)
+{
+    isocast_generator_desc gd = ISOCAST_GENERATOR_DESC_INIT;
+    isocast_volume_desc vd = ISOCAST_VOLUME_DESC_INIT;
+    isocast_volume *g = NULL, *v = NULL;
+    isocast_index *x = NULL;
+    isocast_renderer *r = NULL;
+    const int n = 33;
+    float *f = (float *)malloc(sizeof(float) * n * n * n);
+    double *pos = (double *)malloc(sizeof(double) * 3 * w * h), eye[3], back[3], target[3];
+    int i, a;
+    gd.generator = ISOCAST_GEN_SPHERE;
+    gd.dims[0] = gd.dims[1] = gd.dims[2] = (uint32_t)n;
+    assert_ok(isocast_volume_generate(&g, &gd));
+    for (i = 0; i < n * n * n; i++) {
+        double s;
+        assert_ok(isocast_volume_get_value(g, (uint32_t)(i % n), (uint32_t)(i / n % n), (uint32_t)(i / n / n), &s));
+        f[i] = (float)s;
+    }
+    vd.dims[0] = vd.dims[1] = vd.dims[2] = (uint32_t)n;
+    vd.type = ISOCAST_SCALAR_F32;
+    vd.spacing.x = vd.spacing.y = vd.spacing.z = (float)spacing;
+    vd.origin.x = vd.origin.y = vd.origin.z = (float)origin;
+    vd.data = f;
+    vd.data_size = sizeof(float) * n * n * n;
+    assert_ok(isocast_volume_create(&v, &vd));
+    assert_ok(isocast_index_build(&x, v, NULL));
+    assert_ok(isocast_renderer_create(&r, x));
+    configure(r, w, h, 2, 8);
+    assert_ok(isocast_renderer_set_double(r, ISOCAST_PARAM_ISOVALUE, 0.0));   /* the sphere's own isovalue */
+    assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_CHANNELS, ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_POSITION64)));
+    for (a = 0; a < 3; a++) {
+        double o = (double)(float)origin, sp = (double)(float)spacing;
+        eye[a] = o + (16.0 + (a == 0 ? 123.4567 : a == 1 ? -50.0 : 75.0)) * sp;
+        target[a] = o + 16.0 * sp;
+    }
+    assert_ok(isocast_renderer_set_vec3d(r, ISOCAST_PARAM_CAMERA_EYE, eye));
+    assert_ok(isocast_renderer_get_vec3d(r, ISOCAST_PARAM_CAMERA_EYE, back));
+    assert_memory_equal(eye, back, sizeof eye);                   /* no float on the way */
+    assert_ok(isocast_renderer_set_vec3d(r, ISOCAST_PARAM_CAMERA_TARGET, target));
+    assert_ok(isocast_renderer_render_sync(r, NULL, NULL));
+    assert_ok(isocast_renderer_read_channel(r, ISOCAST_CHANNEL_POSITION64, pos, sizeof(double) * 3 * w * h));
+    free(f);
+    isocast_renderer_release(r);
+    isocast_index_release(x);
+    isocast_volume_release(v);
+    isocast_volume_release(g);
+    return pos;
+}
+
+/* A volume far from the world origin (origin 1e6, spacing 1e-6): with the
+ * double camera setters and POSITION64 every hit is where the same volume at
+ * the origin with unit spacing puts it, to a thousandth of a voxel (the
+ * float camera would move the eye in steps of 62500 voxels there, and the
+ * float POSITION channel reads 1e6 everywhere). */
+static void far_from_the_origin(void **state)
+{
+    const int w = 48, h = 48;
+    double *near = placed_sphere_positions(0.0, 1.0, w, h), *far = placed_sphere_positions(1e6, 1e-6, w, h);
+    double o = (double)1e6f, sp = (double)1e-6f;
+    int i, a, hits = 0;
+    (void)state;
+    for (i = 0; i < w * h; i++) {
+        double d = 0.0;
+        if ((near[3 * i] == 0.0) != (far[3 * i] == 0.0)) fail_msg("pixel %d hit in one placement only", i);
+        if (near[3 * i] == 0.0) continue;
+        for (a = 0; a < 3; a++) {
+            double q = (far[3 * i + a] - o) / sp;
+            if (fabs(q - near[3 * i + a]) > 1e-3)
+                fail_msg("pixel %d axis %d: %.9g voxels far from the origin, %.9g near it", i, a, q, near[3 * i + a]);
+            d += (near[3 * i + a] - 16.0) * (near[3 * i + a] - 16.0);
+        }
+        assert_true(fabs(sqrt(d) - 11.2) < 0.05);          /* on the sphere R = 0.7 * 16 */
+        hits++;
+    }
+    assert_true(hits > 100);
+    free(near);
+    free(far);
+}
+
 /* A test run with a mode_cfg as its initial state, under its own name. */
 #define MODE_TEST(f, cfg) { #f "_" #cfg, f, NULL, NULL, &cfg }
 
@@ -1643,6 +1725,7 @@ int main(void)
         cmocka_unit_test(cancel_from_another_thread),
         cmocka_unit_test(cancel_latency),
         cmocka_unit_test(param_info_matches_the_setters),
+        cmocka_unit_test(far_from_the_origin),
         cmocka_unit_test(wait_timeouts),
         cmocka_unit_test(wait_ids),
         cmocka_unit_test(wait_old_cancelled_frame),

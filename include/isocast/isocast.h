@@ -549,6 +549,13 @@ ISOCAST_API isocast_status isocast_renderer_get_int(isocast_renderer *r, isocast
 ISOCAST_API isocast_status isocast_renderer_get_float(isocast_renderer *r, isocast_param p, float *out);
 ISOCAST_API isocast_status isocast_renderer_get_double(isocast_renderer *r, isocast_param p, double *out);
 ISOCAST_API isocast_status isocast_renderer_get_vec3(isocast_renderer *r, isocast_param p, isocast_vec3f *out);
+/* The vec3 parameters in double precision: the renderer keeps doubles, and a
+ * camera near a volume placed far from the world origin needs them (a float
+ * eye at 1e6 moves in steps of 1/16).  value and out hold 3 doubles.
+ * Errors as the float versions.
+ * Since 0.2.                                                                */
+ISOCAST_API isocast_status isocast_renderer_set_vec3d(isocast_renderer *r, isocast_param p, const double *value);
+ISOCAST_API isocast_status isocast_renderer_get_vec3d(isocast_renderer *r, isocast_param p, double *out);
 
 /* The type of a parameter's value and its documented range, for bindings and
  * user interfaces.  type is the setter to call (FLOAT: set_float or
@@ -773,7 +780,11 @@ typedef enum isocast_channel {
                                     cell (cx = dims[0]-1, ...), UINT32_MAX: none */
     ISOCAST_CHANNEL_POSITION = 5, /* 3 floats: world position of the hit, 0: none */
     ISOCAST_CHANNEL_SURFACE_ID = 6, /* int32: index of the isosurface hit first, -1: none */
-    ISOCAST_CHANNEL_HIT_MASK = 7  /* uint8: 1 where a surface was hit, else 0      */
+    ISOCAST_CHANNEL_HIT_MASK = 7, /* uint8: 1 where a surface was hit, else 0      */
+    ISOCAST_CHANNEL_POSITION64 = 9 /* 3 doubles: world position of the hit, 0: none.
+                                     POSITION's floats hold about 7 digits: a volume
+                                     far from the world origin (origin 1e6, spacing
+                                     1e-6) needs these.  Since 0.2.             */
 } isocast_channel;
 
 #define ISOCAST_CHANNEL_BIT(c) (1 << (c))

@@ -264,7 +264,10 @@ def test_param_type_table_follows_the_header_comments():
     for name, words in re.findall(r"ISOCAST_PARAM_(\w+)\s*=\s*\d+,?\s*/\*\s*([\w ]+)", body):
         words = words.split()
         kinds[name] = "double" if words[:3] == ["float", "or", "double"] else words[0]
-    assert kinds == {p.name: t for p, t in isocast._PARAM_TYPES.items()}
+    types = {"int": isocast.ParamType.INT, "float": isocast.ParamType.FLOAT,
+             "double": isocast.ParamType.FLOAT, "vec3": isocast.ParamType.VEC3}
+    assert kinds == {p.name: k for p, k in ((p, kinds.get(p.name)) for p in isocast.Param)}
+    assert {n: types[k] for n, k in kinds.items()} == {p.name: isocast.param_info(p)[0] for p in isocast.Param}
 
 
 # ---- loading and versions ----------------------------------------------------------
@@ -354,7 +357,7 @@ def test_struct_size_mismatch_is_abi_mismatch():
 def test_scalar_and_channel_sizes():
     assert [isocast.scalar_size(t) for t in isocast.ScalarType] == [1, 2, 2, 4, 8]
     assert isocast.scalar_size(0) == 0 and isocast.scalar_size(99) == 0
-    assert [isocast.channel_pixel_size(c) for c in isocast.Channel] == [4, 4, 12, 4, 12, 4, 1]
+    assert [isocast.channel_pixel_size(c) for c in isocast.Channel] == [4, 4, 12, 4, 12, 4, 1, 24]
     assert isocast.channel_pixel_size(0) == 0
     assert isocast.channel_mask(isocast.Channel.COLOR, isocast.Channel.DEPTH) == 6
     with pytest.raises(OverflowError):

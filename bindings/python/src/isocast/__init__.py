@@ -264,6 +264,7 @@ class Channel(IntEnum):
     POSITION = 5
     SURFACE_ID = 6
     HIT_MASK = 7
+    POSITION64 = 9
 
 
 def _enum(cls, value):
@@ -274,27 +275,8 @@ def _enum(cls, value):
         return int(value)
 
 
-# The C setter/getter each parameter takes (the header's comments), and the
-# enum an int parameter's value belongs to.
-_PARAM_TYPES = {
-    Param.ISOVALUE: "double",               # "float or double": double keeps the precision
-    Param.IMAGE_WIDTH: "int", Param.IMAGE_HEIGHT: "int", Param.NUM_THREADS: "int",
-    Param.RENDER_MODE: "int", Param.CHANNELS: "int", Param.TILE_SIZE: "int",
-    Param.HYBRID_K: "int", Param.HYBRID_PACKET: "int", Param.HYBRID_ADAPTIVE: "int",
-    Param.TILE_CURVE: "int", Param.SCHEDULE: "int",
-    Param.CAMERA_EYE: "vec3", Param.CAMERA_TARGET: "vec3", Param.CAMERA_UP: "vec3",
-    Param.CAMERA_FOVY: "float", Param.CAMERA_PROJECTION: "int",
-    Param.CAMERA_ORTHO_HEIGHT: "float",
-    Param.NORMAL_METHOD: "int", Param.SURFACE_COLOR: "vec3", Param.BACKGROUND_COLOR: "vec3",
-    Param.AMBIENT: "float", Param.ACCURACY: "int", Param.INTERSECT_METHOD: "int",
-    Param.INTERSECT_STEPS: "int", Param.PRECISION: "int",
-    Param.SPECULAR: "float", Param.SHININESS: "float", Param.AO_SAMPLES: "int",
-    Param.AO_RADIUS: "float", Param.AO_SEED: "int", Param.MAX_LAYERS: "int",
-    Param.CLIP_BOX: "int", Param.CLIP_BOX_MIN: "vec3", Param.CLIP_BOX_MAX: "vec3",
-    Param.CLIP_CAP: "int", Param.FOG_START: "float", Param.FOG_END: "float",
-    Param.FOG_COLOR: "vec3", Param.BACKGROUND_BOTTOM: "vec3",
-    Param.BACKGROUND_GRADIENT: "int",
-}
+# The enum an int parameter's value belongs to.  Which setter each parameter
+# takes comes from the library (isocast_param_info, param_info below).
 _PARAM_ENUMS = {
     Param.RENDER_MODE: RenderMode, Param.TILE_CURVE: Curve, Param.SCHEDULE: Schedule,
     Param.CAMERA_PROJECTION: Projection, Param.NORMAL_METHOD: NormalMethod,
@@ -302,6 +284,10 @@ _PARAM_ENUMS = {
     Param.PRECISION: Precision,
 }
 _PARAM_KINDS = ("int", "float", "double", "vec3")
+# ParamType -> the setter kind this module calls: float parameters go through
+# the double setters, vec3 ones through the double-precision vec3 calls.
+_KIND_OF_TYPE = {1: "int", 2: "double", 3: "vec3"}
+_kind_cache = {}
 # int parameters that are 0/1 switches: these also take True/False (any other
 # int parameter refuses a bool, which is almost always a mistake there).
 _BOOL_PARAMS = frozenset([Param.HYBRID_ADAPTIVE, Param.CLIP_BOX, Param.CLIP_CAP,
@@ -312,7 +298,7 @@ _CHANNEL_LAYOUT = {
     Channel.COLOR: ("uint8", 4), Channel.DEPTH: ("float32", 1),
     Channel.NORMAL: ("float32", 3), Channel.CELL: ("uint32", 1),
     Channel.POSITION: ("float32", 3), Channel.SURFACE_ID: ("int32", 1),
-    Channel.HIT_MASK: ("uint8", 1),
+    Channel.HIT_MASK: ("uint8", 1), Channel.POSITION64: ("float64", 3),
 }
 
 
@@ -340,6 +326,26 @@ def scalar_size(scalar_type):
 def channel_pixel_size(channel):
     """Bytes per pixel of a Channel; 0 for an unknown one."""
     return int(lib.isocast_channel_pixel_size(_i32(channel, "channel")))
+
+
+def param_info(param):
+    """``(ParamType, min, max)`` of a parameter, from the library: the setter
+    it takes and its documented range (a bound may be exclusive or
+    infinite; for an enumeration the first and last value).  An unknown
+    parameter raises IsocastError (UNSUPPORTED)."""
+    t, lo, hi = ctypes.c_int(), ctypes.c_double(), ctypes.c_double()
+    lib.isocast_param_info(_i32(param, "param"), byref(t), byref(lo), byref(hi))
+    return (_enum(ParamType, t.value), lo.value, hi.value)
+
+
+def _param_kind(param):
+    """The setter kind of a parameter this library knows, else None."""
+    if param not in _kind_cache:
+        try:
+            _kind_cache[param] = _KIND_OF_TYPE.get(int(param_info(param)[0]))
+        except (IsocastError, TypeError, ValueError):
+            return None
+    return _kind_cache[param]
 
 
 def channel_mask(*channels):
@@ -1159,7 +1165,7 @@ class Renderer(_Handle):
         BACKGROUND_GRADIENT, which also take True/False; a float parameter takes
         any real number (int, float, numpy scalar) and refuses a str or bool;
         a vec3 takes 3 such numbers.  Otherwise ``TypeError``."""
-        kind = type or _PARAM_TYPES.get(param)
+        kind = type or _param_kind(param)
         if kind is None:
             if _is_bool(value) or hasattr(value.__class__, "__index__"):
                 kind = "int"
@@ -1174,7 +1180,7 @@ class Renderer(_Handle):
         if kind == "int":
             v = _i32(value, what, allow_bool=param in _BOOL_PARAMS)
         elif kind == "vec3":
-            v = _vec3(value, what)
+            v = tuple(_floats(value, 3, what))
         else:
             v = _real(value, what)
         with self._held() as ptr:
@@ -1185,14 +1191,14 @@ class Renderer(_Handle):
             elif kind == "double":
                 lib.isocast_renderer_set_double(ptr, p, v)
             else:
-                lib.isocast_renderer_set_vec3(ptr, p, v)
+                lib.isocast_renderer_set_vec3d(ptr, p, (ctypes.c_double * 3)(*v))
 
     def get(self, param, type=None):
         """A parameter's staged value: int (an enum member where one applies;
         a 0/1 switch stays an int), float, or a tuple of 3 floats."""
-        kind = type or _PARAM_TYPES.get(param)
+        kind = type or _param_kind(param)
         if kind is None:
-            raise ValueError("parameter %r is unknown to this module: pass type=" % (param,))
+            raise ValueError("parameter %r is unknown to this library: pass type=" % (param,))
         if kind not in _PARAM_KINDS:
             raise ValueError("type must be one of %s" % (_PARAM_KINDS,))
         p = _i32(param, "param")
@@ -1210,9 +1216,9 @@ class Renderer(_Handle):
                 out = ctypes.c_double()
                 lib.isocast_renderer_get_double(ptr, p, byref(out))
                 return out.value
-            out = _ffi.Vec3f()
-            lib.isocast_renderer_get_vec3(ptr, p, byref(out))
-            return (out.x, out.y, out.z)
+            out = (ctypes.c_double * 3)()
+            lib.isocast_renderer_get_vec3d(ptr, p, out)
+            return (out[0], out[1], out[2])
 
     def set_orbit(self, phi_deg, theta_deg, zoom=1.0):
         """The paper's views: eye on a sphere at zenith phi, azimuth theta

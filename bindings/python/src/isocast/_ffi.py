@@ -295,6 +295,8 @@ PROTOTYPES = [
     ("isocast_renderer_get_float", [RendererP, _ENUM, POINTER(c_float)], _ST, True),
     ("isocast_renderer_get_double", [RendererP, _ENUM, POINTER(c_double)], _ST, True),
     ("isocast_renderer_get_vec3", [RendererP, _ENUM, POINTER(Vec3f)], _ST, True),
+    ("isocast_renderer_set_vec3d", [RendererP, _ENUM, POINTER(c_double)], _ST, True),
+    ("isocast_renderer_get_vec3d", [RendererP, _ENUM, POINTER(c_double)], _ST, True),
     ("isocast_renderer_set_orbit", [RendererP, c_float, c_float, c_float], _ST, True),
     ("isocast_param_info", [_ENUM, POINTER(c_int), POINTER(c_double), POINTER(c_double)], _ST, True),
     # scene

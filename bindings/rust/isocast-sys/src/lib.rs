@@ -433,6 +433,7 @@ pub const ISOCAST_CHANNEL_CELL: isocast_channel = 4;
 pub const ISOCAST_CHANNEL_POSITION: isocast_channel = 5;
 pub const ISOCAST_CHANNEL_SURFACE_ID: isocast_channel = 6;
 pub const ISOCAST_CHANNEL_HIT_MASK: isocast_channel = 7;
+pub const ISOCAST_CHANNEL_POSITION64: isocast_channel = 9;
 
 /// `ISOCAST_CHANNEL_BIT(c)`: the bit of a channel in `ISOCAST_PARAM_CHANNELS`.
 pub const fn ISOCAST_CHANNEL_BIT(c: isocast_channel) -> c_int {
@@ -498,6 +499,8 @@ extern "C" {
         p: isocast_param,
         out: *mut isocast_vec3f,
     ) -> isocast_status;
+    pub fn isocast_renderer_set_vec3d(r: *mut isocast_renderer, p: isocast_param, value: *const f64) -> isocast_status;
+    pub fn isocast_renderer_get_vec3d(r: *mut isocast_renderer, p: isocast_param, out: *mut f64) -> isocast_status;
     pub fn isocast_renderer_set_orbit(
         r: *mut isocast_renderer,
         phi_deg: f32,

@@ -731,6 +731,8 @@ fn all_symbols_link() {
         isocast_renderer_get_float,
         isocast_renderer_get_double,
         isocast_renderer_get_vec3,
+        isocast_renderer_set_vec3d,
+        isocast_renderer_get_vec3d,
         isocast_renderer_set_orbit,
         isocast_renderer_set_lights,
         isocast_renderer_set_isosurfaces,

@@ -245,6 +245,8 @@ c_enum! {
         SurfaceId = sys::ISOCAST_CHANNEL_SURFACE_ID,
         /// u8, 1 where a surface was hit, else 0.
         HitMask = sys::ISOCAST_CHANNEL_HIT_MASK,
+        /// 3 x f64 world position of the hit, 0: no hit.
+        Position64 = sys::ISOCAST_CHANNEL_POSITION64,
     }
 }
 

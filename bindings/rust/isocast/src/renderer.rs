@@ -68,6 +68,16 @@ impl Renderer {
         check(unsafe { sys::isocast_renderer_get_vec3(self.ptr(), p.raw(), &mut v) })?;
         Ok(arr3(v))
     }
+    /// A vec3 parameter in double precision (`isocast_renderer_set_vec3d`).
+    pub fn set_vec3d(&mut self, p: Param, value: [f64; 3]) -> Result<()> {
+        check(unsafe { sys::isocast_renderer_set_vec3d(self.ptr(), p.raw(), value.as_ptr()) })
+    }
+    /// A vec3 parameter in double precision (`isocast_renderer_get_vec3d`).
+    pub fn get_vec3d(&self, p: Param) -> Result<[f64; 3]> {
+        let mut v = [0.0f64; 3];
+        check(unsafe { sys::isocast_renderer_get_vec3d(self.ptr(), p.raw(), v.as_mut_ptr()) })?;
+        Ok(v)
+    }
 
     /// The paper's test views: the eye on a sphere around the volume centre at
     /// zenith `phi` and azimuth `theta` (degrees), `zoom` 1 frames the volume.

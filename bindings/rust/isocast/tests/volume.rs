@@ -39,6 +39,7 @@ fn sizes() {
         (Channel::Position, 12),
         (Channel::SurfaceId, 4),
         (Channel::HitMask, 1),
+        (Channel::Position64, 24),
     ];
     assert_eq!(want.len(), Channel::ALL.len());
     for (c, n) in want {
