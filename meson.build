@@ -22,7 +22,8 @@ isocast_inc = include_directories('include')
 isocast_src_inc = include_directories('src')
 
 isocast_sources = files(
-  'src/status.c', 'src/volume.c', 'src/io_raw.c', 'src/io_nrrd.c', 'src/synth.c', 'src/phantom.c',
+  'src/status.c', 'src/volume.c', 'src/io_raw.c', 'src/io_nrrd.c', 'src/synth.c', 'src/turbulence.c',
+  'src/phantom.c',
   'src/blocks.c', 'src/bono.c', 'src/index.c',
   'src/camera.c', 'src/intersect.c', 'src/traverse.c', 'src/shade.c',
   'src/lists.c', 'src/schedule.c', 'src/cast.c', 'src/effects.c',

@@ -73,3 +73,11 @@ isocast_bench_base = executable('isocast-bench-base', 'base_bench.c',
   dependencies: [isocast_dep, threads_dep, m_dep])
 test('bench-base-smoke', isocast_bench_base, suite: 'bench', timeout: 60,
   args: ['--size', '24', '--image', '48', '--frames', '1'])
+
+# isocast-bench-gen: generator throughput (samples/s per thread) and a hash of
+# the samples, so an optimised generator can be shown to give the same bytes.
+isocast_bench_gen = executable('isocast-bench-gen', 'gen_bench.c',
+  link_with: bench_util,
+  dependencies: [isocast_dep, m_dep])
+test('bench-gen-smoke', isocast_bench_gen, suite: 'bench', timeout: 60,
+  args: ['--size', '16', '--repeat', '1'])

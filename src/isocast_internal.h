@@ -148,6 +148,33 @@ void isocast__volume_finish(isocast_volume *v);
 /* Validates dims and returns the sample count, or 0 with the error set in *st. */
 uint64_t isocast__checked_count(const uint32_t dims[3], isocast_scalar_type type, isocast_status *st);
 
+/* ---- turbulence.c: the TURBULENCE generator ------------------------------------- */
+#define ISOCAST__TURB_MAX_OCTAVES 6
+enum { ISOCAST__TURB_VECTOR = 1, ISOCAST__TURB_AVX2 = 2 };   /* how rows are computed */
+
+typedef struct isocast__turb {
+    uint32_t n[3];
+    double   step;            /* normalised units per voxel */
+    double   inv_w;           /* 1 / the layer's half-width */
+    double   warp_freq;
+    double   zfac;            /* normalised z per isotropic normalised unit */
+    double   amp_total;       /* sum of the octave amplitudes */
+    int      octaves;
+    double   ofreq[ISOCAST__TURB_MAX_OCTAVES], oamp[ISOCAST__TURB_MAX_OCTAVES];
+    uint32_t seeds[16];
+    double   offs[16][3];
+    uint16_t pair[16][8][2];  /* gradient code, corner: its two noise terms (turbulence.c) */
+    int      path;            /* ISOCAST__TURB_*: the fastest this CPU runs */
+} isocast__turb;
+
+/* half_width and freq_scale must already be validated (synth.c). */
+void isocast__turb_setup(isocast__turb *t, const uint32_t n[3], double half_width, double freq_scale,
+                         uint64_t seed);
+/* The natural values of row (y, z): n[0] doubles in [0, 1]. */
+void isocast__turb_row(const isocast__turb *t, uint32_t y, uint32_t z, double *out);
+/* 1 if this CPU can run rows on path (tests set t->path to compare the paths). */
+int isocast__turb_path_available(int path);
+
 /* ---- phantom.c ------------------------------------------------------------------
  * The CT-like head at normalised point p ([-1,1]^3), boundary ramps w wide. */
 double isocast__phantom_sample(const double p[3], double w, uint32_t seed);

@@ -3,7 +3,7 @@
 test_env = ['CMOCKA_MESSAGE_OUTPUT=TAP']
 
 black_box = ['volume', 'io', 'synth', 'render', 'hybrid', 'effects', 'api', 'abi_layout']
-white_box = ['index_wb', 'intersect_wb', 'png_wb', 'hardcases_wb', 'shadows_wb']
+white_box = ['index_wb', 'intersect_wb', 'png_wb', 'hardcases_wb', 'shadows_wb', 'turbulence_wb']
 
 foreach name : black_box
   if import('fs').exists('test_' + name + '.c')

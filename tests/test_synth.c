@@ -492,6 +492,163 @@ static void test_errors(void **state)
     }
 }
 
+
+/* ---- parameter ranges ----------------------------------------------------------------
+ * Every parameter is 0 (its default) or within its documented range; just
+ * outside is INVALID_ARGUMENT with a message, and the range's ends give a
+ * finite volume in every type. */
+typedef struct { isocast_generator gen; int index; double min, max; } param_range;
+
+static const param_range ranges[] = {
+    {ISOCAST_GEN_MARSCHNER_LOBB, 0, 1e-6, 1e4}, {ISOCAST_GEN_MARSCHNER_LOBB, 1, 1e-6, 1e6},
+    {ISOCAST_GEN_SPHERE, 0, 1e-6, 1e3},         {ISOCAST_GEN_TORUS, 0, 1e-6, 1e3},
+    {ISOCAST_GEN_TORUS, 1, 1e-6, 1e3},          {ISOCAST_GEN_TURBULENCE, 0, 1e-6, 10.0},
+    {ISOCAST_GEN_TURBULENCE, 1, 1e-6, 1e3}};
+
+static void assert_all_finite(const isocast_volume *v)
+{
+    isocast_volume_info info = info_of(v);
+    size_t n = (size_t)info.dims[0] * info.dims[1] * info.dims[2], i;
+    double *s = all_samples(v);
+    assert_int_equal(info.nonfinite_count, 0);
+    assert_true(isfinite(info.value_min) && isfinite(info.value_max));
+    assert_true(isfinite(info.suggested_isovalue));
+    for (i = 0; i < n; i++)
+        if (!isfinite(s[i])) fail_msg("sample %zu is %g", i, s[i]);
+    free(s);
+}
+
+static void test_param_ranges(void **state)
+{
+    static const isocast_scalar_type types[] = {ISOCAST_SCALAR_U8, ISOCAST_SCALAR_I16, ISOCAST_SCALAR_F32,
+                                                ISOCAST_SCALAR_F64};
+    size_t r, t;
+    (void)state;
+    for (r = 0; r < sizeof ranges / sizeof ranges[0]; r++) {
+        const param_range *p = &ranges[r];
+        const double bad[] = {nextafter(p->min, 0.0), nextafter(p->max, INFINITY), -p->min, 4.4e-310, 1e-300,
+                              1e308, -0.5, NAN, INFINITY, -INFINITY};
+        const double good[] = {p->min, p->max};
+        isocast_generator_desc d = ISOCAST_GENERATOR_DESC_INIT;
+        size_t i;
+        d.generator = p->gen;
+        d.dims[0] = 19; d.dims[1] = 11; d.dims[2] = 13;
+        d.seed = 3;
+        for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+            d.params[p->index] = bad[i];
+            expect_fail(&d, ISOCAST_ERR_INVALID_ARGUMENT);
+            assert_non_null(strstr(isocast_last_error_message(), "within"));
+        }
+        for (i = 0; i < sizeof good / sizeof good[0]; i++)
+            for (t = 0; t < sizeof types / sizeof types[0]; t++) {
+                isocast_volume *v = NULL;
+                d.params[p->index] = good[i];
+                d.type = types[t];
+                assert_ok(isocast_volume_generate(&v, &d));
+                assert_all_finite(v);
+                isocast_volume_release(v);
+            }
+    }
+}
+
+/* The reproducers of the defect: a denormal layer half-width made 1/w = inf
+ * and the samples NaN (cast to uint8_t: undefined behaviour); huge
+ * Marschner-Lobb parameters did the same. */
+static void test_bad_params_from_reproducers(void **state)
+{
+    isocast_generator_desc d = ISOCAST_GENERATOR_DESC_INIT;
+    (void)state;
+    d.generator = ISOCAST_GEN_TURBULENCE;
+    d.dims[0] = 24; d.dims[1] = 16; d.dims[2] = 8;
+    d.num_threads = 1;
+    d.params[0] = 4.4e-310;
+    expect_fail(&d, ISOCAST_ERR_INVALID_ARGUMENT);            /* u8 */
+    d.type = ISOCAST_SCALAR_F32;
+    expect_fail(&d, ISOCAST_ERR_INVALID_ARGUMENT);
+    d.type = 0;
+    d.params[0] = 1e-300;
+    expect_fail(&d, ISOCAST_ERR_INVALID_ARGUMENT);
+    memset(d.params, 0, sizeof d.params);
+    d.generator = ISOCAST_GEN_MARSCHNER_LOBB;
+    d.type = ISOCAST_SCALAR_U8;
+    d.params[0] = d.params[1] = 1e308;
+    expect_fail(&d, ISOCAST_ERR_INVALID_ARGUMENT);
+    d.params[0] = 0.0;                                         /* alpha alone */
+    expect_fail(&d, ISOCAST_ERR_INVALID_ARGUMENT);
+    d.params[0] = 1e308; d.params[1] = 0.0;                    /* fM alone */
+    expect_fail(&d, ISOCAST_ERR_INVALID_ARGUMENT);
+}
+
+/* ---- the samples do not change ------------------------------------------------------
+ * FNV-1a hashes of the samples (as doubles, x fastest) of the turbulence
+ * generator's first implementation (one sample at a time), before it was
+ * vectorised: the vectorised rows must give the same bytes.  f64 volumes
+ * pin the natural values themselves. */
+static uint64_t sample_hash(const isocast_volume *v)
+{
+    isocast_volume_info info = info_of(v);
+    size_t n = (size_t)info.dims[0] * info.dims[1] * info.dims[2], i;
+    double *s = all_samples(v);
+    uint64_t h = 0xcbf29ce484222325ull;
+    for (i = 0; i < n; i++) {
+        unsigned char b[sizeof(double)];
+        size_t k;
+        memcpy(b, &s[i], sizeof b);
+        for (k = 0; k < sizeof b; k++) { h ^= b[k]; h *= 0x100000001b3ull; }
+    }
+    free(s);
+    return h;
+}
+
+typedef struct {
+    uint32_t dims[3];
+    isocast_scalar_type type;
+    uint64_t seed;
+    double   p0, p1;
+    uint64_t hash;
+} golden;
+
+static void test_turbulence_golden(void **state)
+{
+    static const golden cases[] = {
+        {{64, 64, 64}, 0, 7, 0, 0, 0x9c8bdf973bf4c40bull},
+        {{64, 64, 64}, ISOCAST_SCALAR_F64, 7, 0, 0, 0x5a36b48b1a530551ull},
+        {{1100, 6, 40}, ISOCAST_SCALAR_F64, 5, 0, 0, 0x3b25d15ca781de98ull},      /* 6 octaves, one fading */
+        {{1100, 6, 40}, 0, 5, 0, 0, 0xb4d2c9aefa7d7914ull},
+        {{97, 61, 43}, ISOCAST_SCALAR_F32, 3, 0.25, 1.7, 0x43670accd2f3ee6bull},
+        {{300, 40, 41}, ISOCAST_SCALAR_F64, 123456789, 3, 0.5, 0x28a3a478d740ebb5ull},
+        {{37, 29, 23}, ISOCAST_SCALAR_U16, 0, 0, 0, 0x8baf0190fc15425aull},
+        {{130, 130, 17}, ISOCAST_SCALAR_F64, 99, 0.05, 2, 0x7382ecdb78951f0dull},
+        {{2048, 4, 64}, ISOCAST_SCALAR_F64, 11, 0, 0, 0xcad837c813c65210ull},     /* the 2048 octaves */
+        {{200, 30, 30}, ISOCAST_SCALAR_F64, 2, 1e-6, 1000, 0x9dd99004eee70f98ull}, /* range ends */
+        {{100, 30, 90}, ISOCAST_SCALAR_F64, 2, 10, 1e-6, 0x15ab6110100e8b26ull},
+        {{65, 3, 2}, ISOCAST_SCALAR_F64, 1, 0.01, 37, 0x0fb488377ec45285ull},
+        {{5, 1, 3}, ISOCAST_SCALAR_F64, 0, 0, 0, 0x47774debb262dd23ull},
+        {{3, 7, 1}, ISOCAST_SCALAR_F64, 0, 0, 0, 0xf918d2b7c5e89fa6ull}};
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        const golden *g = &cases[i];
+        isocast_generator_desc d = ISOCAST_GENERATOR_DESC_INIT;
+        isocast_volume *v = NULL;
+        uint64_t h;
+        d.generator = ISOCAST_GEN_TURBULENCE;
+        memcpy(d.dims, g->dims, sizeof d.dims);
+        d.type = g->type;
+        d.seed = g->seed;
+        d.params[0] = g->p0;
+        d.params[1] = g->p1;
+        d.num_threads = (uint32_t)(i % 3);
+        assert_ok(isocast_volume_generate(&v, &d));
+        h = sample_hash(v);
+        if (h != g->hash)
+            fail_msg("turbulence %ux%ux%u type %d seed %llu params %g,%g: hash %016llx, want %016llx", g->dims[0],
+                     g->dims[1], g->dims[2], (int)g->type, (unsigned long long)g->seed, g->p0, g->p1,
+                     (unsigned long long)h, (unsigned long long)g->hash);
+        isocast_volume_release(v);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -508,6 +665,9 @@ int main(void)
         cmocka_unit_test(test_threads_do_not_matter),
         cmocka_unit_test(test_defaults_and_small),
         cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_param_ranges),
+        cmocka_unit_test(test_bad_params_from_reproducers),
+        cmocka_unit_test(test_turbulence_golden),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
