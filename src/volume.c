@@ -39,13 +39,25 @@ uint64_t isocast__checked_count(const uint32_t dims[3], isocast_scalar_type type
     return n;
 }
 
-static isocast_status check_geometry(const double spacing[3])
+/* Every volume's placement, whoever makes it: spacing positive and finite,
+ * origin finite, and the far corner origin + (dims - 1) * spacing finite, so
+ * that no world coordinate derived from the volume is NaN or infinite.
+ * spacing and origin may be NULL (1 and 0). */
+static isocast_status check_geometry(const uint32_t dims[3], const double spacing[3], const double origin[3])
 {
     int a;
-    for (a = 0; a < 3; a++)
-        if (!(spacing[a] > 0.0) || !isfinite(spacing[a]))
+    for (a = 0; a < 3; a++) {
+        double sp = spacing ? spacing[a] : 1.0, org = origin ? origin[a] : 0.0;
+        if (!(sp > 0.0) || !isfinite(sp))
             return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT,
-                                 "spacing[%d] = %g must be positive and finite", a, spacing[a]);
+                                 "spacing[%d] = %g must be positive and finite", a, sp);
+        if (!isfinite(org))
+            return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "origin[%d] = %g must be finite", a, org);
+        if (!isfinite(org + (double)(dims[a] - 1) * sp))
+            return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT,
+                                 "origin[%d] + (dims[%d] - 1) * spacing[%d] = %g + %u * %g is not finite", a, a,
+                                 a, org, dims[a] - 1, sp);
+    }
     return ISOCAST_OK;
 }
 
@@ -77,10 +89,9 @@ isocast_status isocast__volume_alloc(isocast_volume **out, const uint32_t dims[3
     isocast_volume *v;
     uint64_t nbx, nby, nbz, nbricks;
     size_t elem = isocast_scalar_size(type);
-    double one[3] = {1.0, 1.0, 1.0};
     *out = NULL;
     if (!isocast__checked_count(dims, type, &st)) return st;
-    if ((st = check_geometry(spacing ? spacing : one)) != ISOCAST_OK) return st;
+    if ((st = check_geometry(dims, spacing, origin)) != ISOCAST_OK) return st;
     v = volume_new(dims, type, spacing, origin);
     if (!v) return isocast__fail(ISOCAST_ERR_OUT_OF_MEMORY, "volume");
     nbx = (dims[0] + 3u) / 4u; nby = (dims[1] + 3u) / 4u; nbz = (dims[2] + 3u) / 4u;
@@ -168,7 +179,7 @@ isocast_status isocast_volume_create(isocast_volume **out, const isocast_volume_
     spacing[1] = d.spacing.y ? d.spacing.y : 1.0;
     spacing[2] = d.spacing.z ? d.spacing.z : 1.0;
     origin[0] = d.origin.x; origin[1] = d.origin.y; origin[2] = d.origin.z;
-    if ((st = check_geometry(spacing)) != ISOCAST_OK) return st;
+    if ((st = check_geometry(d.dims, spacing, origin)) != ISOCAST_OK) return st;
 
     if (d.release_fn) {
         /* Borrowed: read in place, in the caller's linear layout. */

@@ -538,6 +538,102 @@ static void bad_spacing(void **state)
         }
 }
 
+/* A NaN or infinite origin is refused by every maker of volumes: copied and
+ * borrowed creation, the raw and NRRD loaders (a regression: only the
+ * spacing was checked, and a standard-mode render of such a volume cast
+ * floor(NaN) to uint32_t).  The borrowed data is not released on failure. */
+static void bad_origin(void **state)
+{
+    float f[8] = {0};
+    const float bad[] = {NAN, -NAN, INFINITY, -INFINITY};
+    release_tracker tr = {0, NULL, NULL};
+    size_t k;
+    int a, borrowed;
+    (void)state;
+    for (borrowed = 0; borrowed <= 1; borrowed++)
+        for (a = 0; a < 3; a++)
+            for (k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+                isocast_volume_desc d = small_desc(f);
+                float *o = a == 0 ? &d.origin.x : a == 1 ? &d.origin.y : &d.origin.z;
+                if (borrowed) { d.release_fn = on_release; d.release_user_data = &tr; }
+                *o = bad[k];
+                expect_create_fails(&d, ISOCAST_ERR_INVALID_ARGUMENT);
+                assert_non_null(strstr(isocast_last_error_message(), "origin"));
+            }
+    assert_int_equal(tr.calls, 0);
+    /* the largest finite floats are fine: the far corner stays finite in double */
+    {
+        isocast_volume_desc d = small_desc(f);
+        isocast_volume *v = NULL;
+        isocast_volume_info info = ISOCAST_VOLUME_INFO_INIT;
+        d.origin.x = 3.4e38f; d.origin.y = -3.4e38f;
+        d.spacing.x = 3.4e38f;
+        assert_ok(isocast_volume_create(&v, &d));
+        assert_ok(isocast_volume_get_info(v, &info));
+        assert_true(info.origin.x == 3.4e38f && info.origin.y == -3.4e38f && info.spacing.x == 3.4e38f);
+        isocast_volume_release(v);
+    }
+}
+
+static void bad_origin_raw(void **state)
+{
+    static const unsigned char bytes[8] = {0, 1, 2, 3, 4, 5, 6, 7};
+    const float bad[] = {NAN, INFINITY, -INFINITY};
+    size_t k;
+    (void)state;
+    tu_write_file("origin.raw", bytes, sizeof bytes);
+    for (k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        isocast_raw_desc d = ISOCAST_RAW_DESC_INIT;
+        isocast_volume *v = (isocast_volume *)(uintptr_t)1;
+        d.path = "origin.raw";
+        d.dims[0] = d.dims[1] = d.dims[2] = 2;
+        d.type = ISOCAST_SCALAR_U8;
+        d.origin.z = bad[k];
+        prime_message();
+        assert_int_equal(isocast_volume_load_raw(&v, &d), ISOCAST_ERR_INVALID_ARGUMENT);
+        assert_null(v);
+        assert_fresh_message();
+        assert_non_null(strstr(isocast_last_error_message(), "origin"));
+        d.origin.z = 0.0f;
+        assert_ok(isocast_volume_load_raw(&v, &d));      /* the same file is fine otherwise */
+        isocast_volume_release(v);
+    }
+    remove("origin.raw");
+}
+
+/* NRRD holds doubles: a NaN origin, or a far corner origin + (n-1) spacing
+ * beyond the doubles, is refused too (the latter by the volume's check). */
+static void bad_origin_nrrd(void **state)
+{
+    static const char *const headers[] = {
+        "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nspace origin: (nan,0,0)\nencoding: raw\n\n",
+        "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nspace origin: (0,inf,0)\nencoding: raw\n\n",
+        "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 8 2 2\nspacings: 1e308 1 1\n"
+        "space origin: (1e308,0,0)\nencoding: raw\n\n",
+        "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 3\nspacings: 1 1 1.5e308\n"
+        "space origin: (0,0,-1e308)\nencoding: raw\n\n"};
+    unsigned char file[512];
+    size_t k;
+    (void)state;
+    for (k = 0; k < sizeof headers / sizeof headers[0]; k++) {
+        size_t h = strlen(headers[k]);
+        isocast_volume *v = (isocast_volume *)(uintptr_t)1;
+        isocast_status st;
+        memcpy(file, headers[k], h);
+        memset(file + h, 7, 32);                           /* enough samples for every header */
+        tu_write_file("origin.nrrd", file, h + 32);
+        prime_message();
+        st = isocast_volume_load_nrrd(&v, "origin.nrrd");
+        if (st == ISOCAST_OK) isocast_volume_release(v);
+        /* the parser refuses nan and inf; the far corners parse and are refused */
+        if (st != (k < 2 ? ISOCAST_ERR_FORMAT : ISOCAST_ERR_INVALID_ARGUMENT))
+            fail_msg("header %zu: %s (%s)", k, isocast_status_name(st), isocast_last_error_message());
+        assert_null(v);
+        assert_fresh_message();
+    }
+    remove("origin.nrrd");
+}
+
 /* ---- get_info / get_value -------------------------------------------------------------- */
 
 static void get_value_errors(void **state)
@@ -722,6 +818,9 @@ int main(void)
         cmocka_unit_test(bad_dims),
         cmocka_unit_test(bad_data),
         cmocka_unit_test(bad_spacing),
+        cmocka_unit_test(bad_origin),
+        cmocka_unit_test(bad_origin_raw),
+        cmocka_unit_test(bad_origin_nrrd),
         cmocka_unit_test(get_value_errors),
         cmocka_unit_test(get_info_versioning),
         cmocka_unit_test(status_names),

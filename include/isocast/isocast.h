@@ -141,7 +141,9 @@ typedef struct isocast_volume_desc {
 #  define ISOCAST_VOLUME_DESC_INIT { .size = sizeof(isocast_volume_desc) }
 #endif
 
-/* Errors: INVALID_ARGUMENT (NULL, dims, data_size), UNSUPPORTED (type),
+/* Errors: INVALID_ARGUMENT (NULL, dims, data_size, a spacing that is not
+ * positive and finite, an origin or far corner origin + (dims-1) * spacing
+ * that is not finite), UNSUPPORTED (type),
  * ABI_MISMATCH (size field), OUT_OF_MEMORY.  On failure release_fn is not
  * called: the caller still owns data.  Since 0.1.                          */
 ISOCAST_API isocast_status  isocast_volume_create(isocast_volume **out, const isocast_volume_desc *desc);
