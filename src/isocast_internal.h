@@ -9,6 +9,7 @@
 #include <math.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #if defined(__STDC_VERSION__) && __STDC_VERSION__ >= 201112L
 #  define ISOCAST_THREAD_LOCAL _Thread_local
@@ -572,7 +573,28 @@ void isocast__fb_free(isocast__framebuffer *fb);
 void isocast__fb_clear_pixel(isocast__framebuffer *fb, size_t i, const uint8_t background[4]);
 
 /* ---- png.c ----------------------------------------------------------------------------------- */
+/* Write the image to path (replaced only once the whole file is written; see png.c). */
 isocast_status isocast__png_write_rgba8(const char *path, uint32_t w, uint32_t h, const uint8_t *rgba);
 isocast_status isocast__png_write_gray16(const char *path, uint32_t w, uint32_t h, const uint16_t *gray);
+
+typedef struct isocast__png_image {
+    uint32_t    w, h;
+    int         gray16;           /* 1: 16-bit grey (host order), 0: 8-bit RGBA */
+    const void *pixels;           /* rows top to bottom, tightly packed */
+} isocast__png_image;
+
+/* Failures made on purpose, for tests: after this many libpng allocations or
+ * bytes written (-1: never). */
+typedef struct isocast__png_faults {
+    long allocs_before_failure;
+    long bytes_before_failure;
+} isocast__png_faults;
+
+/* The writers behind the two above (faults may be NULL); _stream writes to
+ * an open stream and flushes it, naming it `name` in messages. */
+isocast_status isocast__png_write_file(const char *path, const isocast__png_image *img,
+                                       const isocast__png_faults *faults);
+isocast_status isocast__png_write_stream(FILE *fp, const char *name, const isocast__png_image *img,
+                                         const isocast__png_faults *faults);
 
 #endif /* ISOCAST_INTERNAL_H */
