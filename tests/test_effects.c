@@ -377,6 +377,185 @@ static void effects_keep_hybrid_exact(void **state)
     isocast_volume_release(v);
 }
 
+/* ---- ambient occlusion against closed forms ------------------------------------------ */
+static void set_int_checked(isocast_renderer *r, isocast_param p, int32_t value)
+{
+    int32_t got = -12345;
+    assert_ok(isocast_renderer_set_int(r, p, value));
+    assert_ok(isocast_renderer_get_int(r, p, &got));
+    assert_int_equal(got, value);
+}
+
+static void set_float_checked(isocast_renderer *r, isocast_param p, float value)
+{
+    float got = -12345.0f;
+    assert_ok(isocast_renderer_set_float(r, p, value));
+    assert_ok(isocast_renderer_get_float(r, p, &got));
+    assert_true(got == value);
+}
+
+/* A tilted plane: f >= 0 below it. */
+static double tilted_plane(double px, double py, double pz, void *ud)
+{
+    (void)ud;
+    return 10.0 - (pz + 0.3 * (px - 19.5) - 0.2 * (py - 19.5));
+}
+
+/* Nothing but an infinite plane can occlude a point on it from above: with
+ * the AO radius shorter than the way to the volume's border, every AO ray
+ * escapes, so the AO image equals the image without AO, bit for bit. */
+static void ao_of_an_open_plane_is_one(void **state)
+{
+    /* (FLOAT joins once secondary rays clear the float solve's rounding: with
+     * FLOAT some AO rays hit the plane they leave) */
+    static const int precs[] = {ISOCAST_PRECISION_DOUBLE};
+    static const int modes[] = {ISOCAST_MODE_STANDARD, ISOCAST_MODE_HYBRID};
+    const float radius = 4.0f;
+    isocast_volume *v = tu_volume_f32(40, 40, 24, tilted_plane, NULL);
+    isocast_index *x = NULL;
+    isocast_renderer *r = open_scene(v, &x, ISOCAST_MODE_STANDARD);
+    static uint8_t base[4 * W * H], ao[4 * W * H];
+    static float pos[3 * W * H];
+    size_t m, p;
+    int failures = 0;
+    (void)state;
+    set_vec(r, ISOCAST_PARAM_CAMERA_EYE, 19.5, 19.5, 60.0);
+    set_vec(r, ISOCAST_PARAM_CAMERA_TARGET, 19.5, 19.5, 10.0);
+    set_vec(r, ISOCAST_PARAM_CAMERA_UP, 0.0, 1.0, 0.0);
+    set_int_checked(r, ISOCAST_PARAM_CAMERA_PROJECTION, ISOCAST_PROJECTION_ORTHOGRAPHIC);
+    set_float_checked(r, ISOCAST_PARAM_CAMERA_ORTHO_HEIGHT, 38.0f);
+    set_float_checked(r, ISOCAST_PARAM_ISOVALUE, 0.0f);
+    set_float_checked(r, ISOCAST_PARAM_AO_RADIUS, radius);
+    set_int_checked(r, ISOCAST_PARAM_NORMAL_METHOD, ISOCAST_NORMAL_CENTRAL);
+    set_int_checked(r, ISOCAST_PARAM_ACCURACY, ISOCAST_ACCURACY_BALANCED);
+    set_int_checked(r, ISOCAST_PARAM_CHANNELS, ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_COLOR) |
+                                                   ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_POSITION));
+    for (m = 0; m < 2; m++)
+        for (p = 0; p < sizeof precs / sizeof precs[0]; p++) {
+            int i, compared = 0, differ = 0;
+            set_int_checked(r, ISOCAST_PARAM_RENDER_MODE, modes[m]);
+            set_int_checked(r, ISOCAST_PARAM_PRECISION, precs[p]);
+            set_int_checked(r, ISOCAST_PARAM_AO_SAMPLES, 0);
+            assert_ok(isocast_renderer_render_sync(r, NULL, NULL));
+            read(r, ISOCAST_CHANNEL_COLOR, base, sizeof base);
+            read(r, ISOCAST_CHANNEL_POSITION, pos, sizeof pos);
+            set_int_checked(r, ISOCAST_PARAM_AO_SAMPLES, 64);
+            assert_int_equal(stages(r) & ISOCAST_STAGE_AO, ISOCAST_STAGE_AO);
+            assert_ok(isocast_renderer_render_sync(r, NULL, NULL));
+            read(r, ISOCAST_CHANNEL_COLOR, ao, sizeof ao);
+            for (i = 0; i < W * H; i++) {
+                const float *q = pos + 3 * i;
+                if (base[4 * i + 3] == 0) continue;
+                if (q[0] < radius || q[0] > 39.0f - radius || q[1] < radius || q[1] > 39.0f - radius ||
+                    q[2] < radius || q[2] > 23.0f - radius)
+                    continue;
+                compared++;
+                if (memcmp(base + 4 * i, ao + 4 * i, 4) != 0) differ++;
+            }
+            print_message("# open plane, mode %d precision %d: %d of %d pixels darkened by AO\n", modes[m],
+                          precs[p], differ, compared);
+            assert_true(compared > W * H / 4);
+            failures += differ;
+        }
+    if (failures) fail_msg("AO darkened %d pixels of an open plane (see above)", failures);
+    close_scene(r, x, v);
+}
+
+/* A round well: solid outside radius R of the axis and below the floor at
+ * z = WELL_FLOOR; open up to the volume's top face. */
+#define WELL_FLOOR 3.5
+typedef struct { double cx, cy, R; } well;
+
+static double well_field(double px, double py, double pz, void *ud)
+{
+    const well *w = (const well *)ud;
+    double r = sqrt((px - w->cx) * (px - w->cx) + (py - w->cy) * (py - w->cy));
+    return fmax(r - w->R, WELL_FLOOR - pz);
+}
+
+/* The centre of the well's floor, depth D (to the volume's top face),
+ * radius R: a ray at angle theta from the vertical escapes iff theta <
+ * atan(R / D).  The library's AO rays are cosine-weighted with
+ * sin^2(theta) = u, and the n values of u are a shifted lattice
+ * (i + 0.5) / n + u0 mod 1, so the number that escape is floor(n s) or
+ * ceil(n s) for s = sin^2(atan(R / D)) = R^2 / (R^2 + D^2), for every seed,
+ * whatever the rotation of the pattern around the normal (the well is round).
+ * The tolerance adds 1/n (that discretisation), 0.5/255 (the 8-bit colour)
+ * and 0.002 for the interpolated wall (within ~0.02 voxel of the true
+ * cylinder, ds/dR <= 0.05 per voxel here). */
+static void ao_at_the_bottom_of_a_well(void **state)
+{
+    static const struct { uint32_t nz; double R; } wells[] = {{16, 11.5}, {20, 7.75}, {12, 15.0}};
+    static const int precs[] = {ISOCAST_PRECISION_DOUBLE, ISOCAST_PRECISION_FLOAT};
+    enum { N = 9 };                        /* odd: the centre pixel looks down the axis */
+    const int n = 256;
+    size_t k, p;
+    int failures = 0;
+    (void)state;
+    for (k = 0; k < sizeof wells / sizeof wells[0]; k++) {
+        well w;
+        isocast_volume *v;
+        isocast_index *x = NULL;
+        isocast_renderer *r = NULL;
+        double D = wells[k].nz - 1.0 - WELL_FLOOR, s, tol = 1.0 / n + 0.5 / 255.0 + 0.002;
+        uint8_t rgba[4 * N * N];
+        float pos[3 * N * N];
+        const int c = (N / 2) * N + N / 2;
+        int seed;
+        w.cx = w.cy = 24.0;
+        w.R = wells[k].R;
+        s = w.R * w.R / (w.R * w.R + D * D);
+        v = tu_volume_f32(49, 49, wells[k].nz, well_field, &w);
+        assert_ok(isocast_index_build(&x, v, NULL));
+        assert_ok(isocast_renderer_create(&r, x));
+        set_int_checked(r, ISOCAST_PARAM_IMAGE_WIDTH, N);
+        set_int_checked(r, ISOCAST_PARAM_IMAGE_HEIGHT, N);
+        set_int_checked(r, ISOCAST_PARAM_NUM_THREADS, 2);
+        set_vec(r, ISOCAST_PARAM_CAMERA_EYE, w.cx, w.cy, wells[k].nz + 30.0);
+        set_vec(r, ISOCAST_PARAM_CAMERA_TARGET, w.cx, w.cy, WELL_FLOOR);
+        set_vec(r, ISOCAST_PARAM_CAMERA_UP, 0.0, 1.0, 0.0);
+        set_vec(r, ISOCAST_PARAM_SURFACE_COLOR, 1.0, 1.0, 1.0);
+        set_int_checked(r, ISOCAST_PARAM_CAMERA_PROJECTION, ISOCAST_PROJECTION_ORTHOGRAPHIC);
+        set_float_checked(r, ISOCAST_PARAM_CAMERA_ORTHO_HEIGHT, 8.0f);
+        set_float_checked(r, ISOCAST_PARAM_ISOVALUE, 0.0f);
+        set_float_checked(r, ISOCAST_PARAM_AMBIENT, 0.25f);
+        set_int_checked(r, ISOCAST_PARAM_NORMAL_METHOD, ISOCAST_NORMAL_CENTRAL);
+        set_int_checked(r, ISOCAST_PARAM_RENDER_MODE, ISOCAST_MODE_STANDARD);
+        set_int_checked(r, ISOCAST_PARAM_ACCURACY, ISOCAST_ACCURACY_EXACT);
+        /* longer than every occluded ray: sqrt(R^2 + D^2) at the cone's edge */
+        set_float_checked(r, ISOCAST_PARAM_AO_RADIUS, (float)(2.0 * sqrt(w.R * w.R + D * D)));
+        set_int_checked(r, ISOCAST_PARAM_CHANNELS, ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_COLOR) |
+                                                       ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_POSITION));
+        for (p = 0; p < 2; p++) {
+            set_int_checked(r, ISOCAST_PARAM_PRECISION, precs[p]);
+            /* without AO the headlight meets the floor head on: white */
+            set_int_checked(r, ISOCAST_PARAM_AO_SAMPLES, 0);
+            assert_ok(isocast_renderer_render_sync(r, NULL, NULL));
+            read(r, ISOCAST_CHANNEL_COLOR, rgba, sizeof rgba);
+            read(r, ISOCAST_CHANNEL_POSITION, pos, sizeof pos);
+            assert_int_equal(rgba[4 * c], 255);
+            assert_true(fabs(pos[3 * c] - w.cx) < 1e-4 && fabs(pos[3 * c + 1] - w.cy) < 1e-4);
+            assert_true(fabs(pos[3 * c + 2] - WELL_FLOOR) < 1e-4);
+            set_int_checked(r, ISOCAST_PARAM_AO_SAMPLES, n);
+            for (seed = 0; seed < 6; seed++) {
+                double vis;
+                set_int_checked(r, ISOCAST_PARAM_AO_SEED, seed * 7919);
+                assert_ok(isocast_renderer_render_sync(r, NULL, NULL));
+                read(r, ISOCAST_CHANNEL_COLOR, rgba, sizeof rgba);
+                vis = rgba[4 * c] / 255.0;
+                if (seed == 0 || fabs(vis - s) > tol)
+                    print_message("# well R %.2f D %.2f precision %d seed %d: visibility %.4f, closed form %.4f "
+                                  "(tolerance %.4f)\n", w.R, D, precs[p], seed * 7919, vis, s, tol);
+                if (fabs(vis - s) > tol) failures++;
+            }
+        }
+        isocast_renderer_release(r);
+        isocast_index_release(x);
+        isocast_volume_release(v);
+    }
+    if (failures) fail_msg("%d AO estimates outside the closed form's tolerance (see above)", failures);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -386,6 +565,8 @@ int main(void)
         cmocka_unit_test(translucent_outer_sphere_over_inner),
         cmocka_unit_test(ao_darkens_a_concave_corner),
         cmocka_unit_test(effects_keep_hybrid_exact),
+        cmocka_unit_test(ao_of_an_open_plane_is_one),
+        cmocka_unit_test(ao_at_the_bottom_of_a_well),
     };
     return cmocka_run_group_tests_name("effects", tests, NULL, NULL);
 }

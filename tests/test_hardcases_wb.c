@@ -21,8 +21,12 @@
  *             estimate, O(h^2 curvature)); where it does not (two crossings in
  *             one cell) the ray misses or hits something further on.  H3 and H4
  *             (no sign change at all) assert that it finds nothing.
- * One test fails on purpose: further_scale_invariance, a library bug in the
- * float solve (see the comment there).
+ * further_scale_invariance sweeps every power of ten from 1e-30 to 1e30
+ * (the float solve scales the corners by a power of two; see there), and
+ * further_non_level_methods checks LINEAR, NEUBAUER and MARMITT at step
+ * counts no accuracy level uses, through the public API.
+ * Every frame sets its render mode, accuracy (or method and steps) and
+ * precision and reads them back.
  * Every hit's t and normal (all four normal methods) must be finite.
  */
 #include "testutil.h"
@@ -1140,6 +1144,23 @@ static void gen_h9(uint64_t *seed, int i, const uint32_t n[3], double o[3], doub
     d[0] /= len; d[1] /= len; d[2] /= len;
 }
 
+/* Sets an int parameter and reads it back. */
+static void set_checked(isocast_renderer *r, isocast_param p, int32_t value)
+{
+    int32_t got = -12345;
+    assert_ok(isocast_renderer_set_int(r, p, value));
+    assert_ok(isocast_renderer_get_int(r, p, &got));
+    if (got != value) fail_msg("parameter %d: set %d, read back %d", (int)p, value, got);
+}
+
+/* A frame's mode, accuracy level and precision, set and read back. */
+static void configure(isocast_renderer *r, int mode, int level, int prec)
+{
+    set_checked(r, ISOCAST_PARAM_RENDER_MODE, mode);
+    set_checked(r, ISOCAST_PARAM_ACCURACY, level);
+    set_checked(r, ISOCAST_PARAM_PRECISION, prec);
+}
+
 /* Renders a 48x48 view from -x with every channel; returns the buffers (malloc'ed). */
 typedef struct { uint8_t *rgba; float *depth, *normal; uint32_t *cell; } frame;
 #define H9_W 48
@@ -1158,9 +1179,8 @@ static void render_all(isocast_volume *v, double iso, int level, int prec, int n
     assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_IMAGE_HEIGHT, H9_W));
     assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_NUM_THREADS, 1));
     assert_ok(isocast_renderer_set_double(r, ISOCAST_PARAM_ISOVALUE, iso));
-    assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_ACCURACY, level));
-    assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_PRECISION, prec));
-    assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_NORMAL_METHOD, normal_method));
+    configure(r, ISOCAST_MODE_HYBRID, level, prec);
+    set_checked(r, ISOCAST_PARAM_NORMAL_METHOD, normal_method);
     assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_CHANNELS,
                                        ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_COLOR) | ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_DEPTH) |
                                        ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_NORMAL) | ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_CELL)));
@@ -1433,9 +1453,8 @@ static void h13_anisotropic_spacing(void **state)
             assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_IMAGE_HEIGHT, 1));
             assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_NUM_THREADS, 1));
             assert_ok(isocast_renderer_set_double(r, ISOCAST_PARAM_ISOVALUE, 17.5));
-            assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_ACCURACY, levels[li]));
-            assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_PRECISION, precs[pi]));
-            assert_ok(isocast_renderer_set_int(r, ISOCAST_PARAM_CAMERA_PROJECTION, ISOCAST_PROJECTION_ORTHOGRAPHIC));
+            configure(r, li % 2 ? ISOCAST_MODE_HYBRID : ISOCAST_MODE_STANDARD, levels[li], precs[pi]);
+            set_checked(r, ISOCAST_PARAM_CAMERA_PROJECTION, ISOCAST_PROJECTION_ORTHOGRAPHIC);
             assert_ok(isocast_renderer_set_float(r, ISOCAST_PARAM_CAMERA_ORTHO_HEIGHT, 0.5f));
             assert_ok(isocast_renderer_set_vec3(r, ISOCAST_PARAM_CAMERA_EYE, eye));
             assert_ok(isocast_renderer_set_vec3(r, ISOCAST_PARAM_CAMERA_TARGET, tg));
@@ -1727,10 +1746,15 @@ static double scaled_field(double x, double y, double z, void *ud)
 
 static void further_scale_invariance(void **state)
 {
-    static const double scales[] = {1e-30, 1e-25, 1e-20, 1e-12, 1e12, 1e20, 1e25, 1e30};
     static const uint32_t sizes[3] = {24, 6, 2};
+    double scales[61];
     int k, li, pi, i, f, failures = 0;
     (void)state;
+    for (k = 0; k < 61; k++) {         /* every power of ten, 1e-30 .. 1e30 */
+        char lit[16];
+        snprintf(lit, sizeof lit, "1e%d", k - 30);
+        scales[k] = strtod(lit, NULL);
+    }
     for (f = 0; f < 3; f++) {
         const uint32_t n[3] = {sizes[f], sizes[f], sizes[f]};
         isocast_volume *v1;
@@ -1779,20 +1803,181 @@ static void further_scale_invariance(void **state)
         }
         isocast_volume_release(v1);
     }
-    /* LIBRARY BUG (reported; this assertion fails on purpose until it is fixed).
-     * PRECISION_FLOAT, levels balanced and exact.  The float solve's extrema
-     * isolation squares the cubic's coefficients (disc = B*B - 4*A*C in
-     * extrema(), src/intersect_impl.h).  That underflows to 0 for |g| below
-     * ~3e-24 and overflows to inf above ~1.5e18, although float still holds
-     * the corners themselves.  The isolation then finds no extremum (or a
-     * wrong one) and paired crossings are lost, exactly as with Neubauer.
-     * The H3 cell scaled by c: no hit in float for c <= 1e-24 and for
-     * c >= 1e19; double hits at t = 2.098.  Measured: field 1 (H2 - 0.5)
-     * loses 5-6 of 1000 rays and field 2 (H3) its one ray at c = 1e-30, 1e-25,
-     * 1e20, 1e25 and 1e30.  Fix: scale the corners by a power of two of
-     * max|g| before the float solve; the class g >= 0 and regula falsi are
-     * invariant under it. */
+    /* The float solve squares the cubic's coefficients (extrema isolation),
+     * which underflowed below ~3e-24 and overflowed above ~1.5e18 although
+     * float still held the corners; paired crossings were then lost.  The
+     * solve now scales the corners by a power of two first (intersect.c):
+     * no magnitude a double holds comfortably may change a hit. */
     assert_int_equal(failures, 0);
+}
+
+/* The methods no accuracy level uses, through the public API (method and
+ * steps set and read back), against the long-double reference of the
+ * interpolant.  An orthographic view; the test rebuilds each pixel's ray
+ * (isocast__camera_ray: the ray, not the solve, is white box here) and
+ * traces it with ref_trace.  What each method must do:
+ *   LINEAR     where the reference's crossing cell changes class between its
+ *              entry and exit, the secant of that cell's end values, exactly
+ *              (computed here from the reference's cell ends);
+ *   NEUBAUER   there, a hit inside that cell, never worse as steps grow,
+ *              and converged (1e-5 voxel) at 64 steps;
+ *   MARMITT    every reference hit (extrema isolation finds paired
+ *              crossings too), never worse as steps grow, converged at 12;
+ * no method ever hits where the reference has nothing.  Depths are read as
+ * floats: 4e-6 of rounding (depths below 40) is allowed throughout. */
+typedef struct { int method, steps; } method_case;
+
+#define MV_W 40
+#define DEPTH_ROUND 4e-6
+
+static double ref_interp_at(const refvol *R, double iso, const refhit *h, const double o[3], const double d[3], double t)
+{
+    long double g[8], l[3];
+    int a;
+    if (!ref_cell(R, h->cell, iso, g)) return NAN;
+    for (a = 0; a < 3; a++) {
+        l[a] = (long double)o[a] + (long double)t * d[a] - h->cell[a];
+        if (l[a] < 0) l[a] = 0;
+        if (l[a] > 1) l[a] = 1;
+    }
+    return (double)ref_lerp3(g, l[0], l[1], l[2]);
+}
+
+static void method_view(isocast_volume *v, double iso, const method_case *mc, int mode, int prec, float *depth,
+                        const double eye[3], const double target[3], double ortho_h)
+{
+    isocast_index *x;
+    isocast_renderer *r;
+    isocast_vec3f e, tg, up = {0.0f, 0.0f, 1.0f};
+    double got;
+    e.x = (float)eye[0]; e.y = (float)eye[1]; e.z = (float)eye[2];
+    tg.x = (float)target[0]; tg.y = (float)target[1]; tg.z = (float)target[2];
+    assert_ok(isocast_index_build(&x, v, NULL));
+    assert_ok(isocast_renderer_create(&r, x));
+    set_checked(r, ISOCAST_PARAM_IMAGE_WIDTH, MV_W);
+    set_checked(r, ISOCAST_PARAM_IMAGE_HEIGHT, MV_W);
+    set_checked(r, ISOCAST_PARAM_NUM_THREADS, 2);
+    set_checked(r, ISOCAST_PARAM_RENDER_MODE, mode);
+    set_checked(r, ISOCAST_PARAM_PRECISION, prec);
+    set_checked(r, ISOCAST_PARAM_INTERSECT_METHOD, mc->method);
+    set_checked(r, ISOCAST_PARAM_INTERSECT_STEPS, mc->steps);
+    set_checked(r, ISOCAST_PARAM_CHANNELS, ISOCAST_CHANNEL_BIT(ISOCAST_CHANNEL_DEPTH));
+    set_checked(r, ISOCAST_PARAM_CAMERA_PROJECTION, ISOCAST_PROJECTION_ORTHOGRAPHIC);
+    assert_ok(isocast_renderer_set_double(r, ISOCAST_PARAM_ISOVALUE, iso));
+    assert_ok(isocast_renderer_get_double(r, ISOCAST_PARAM_ISOVALUE, &got));
+    assert_true(got == iso);
+    assert_ok(isocast_renderer_set_float(r, ISOCAST_PARAM_CAMERA_ORTHO_HEIGHT, (float)ortho_h));
+    assert_ok(isocast_renderer_set_vec3(r, ISOCAST_PARAM_CAMERA_EYE, e));
+    assert_ok(isocast_renderer_set_vec3(r, ISOCAST_PARAM_CAMERA_TARGET, tg));
+    assert_ok(isocast_renderer_set_vec3(r, ISOCAST_PARAM_CAMERA_UP, up));
+    assert_ok(isocast_renderer_render_sync(r, NULL, NULL));
+    assert_ok(isocast_renderer_read_channel(r, ISOCAST_CHANNEL_DEPTH, depth, sizeof(float) * MV_W * MV_W));
+    /* the method and steps are still what was set after the frame */
+    set_checked(r, ISOCAST_PARAM_INTERSECT_METHOD, mc->method);
+    isocast_renderer_release(r);
+    isocast_index_release(x);
+}
+
+static void check_methods_on(const char *name, isocast_volume *v, double iso, const double eye[3],
+                             const double target[3], double ortho_h)
+{
+    static const method_case cases[] = {
+        {ISOCAST_INTERSECT_LINEAR, 0},   {ISOCAST_INTERSECT_NEUBAUER, 2}, {ISOCAST_INTERSECT_NEUBAUER, 4},
+        {ISOCAST_INTERSECT_NEUBAUER, 8}, {ISOCAST_INTERSECT_NEUBAUER, 64}, {ISOCAST_INTERSECT_MARMITT, 1},
+        {ISOCAST_INTERSECT_MARMITT, 3},  {ISOCAST_INTERSECT_MARMITT, 6},  {ISOCAST_INTERSECT_MARMITT, 12}};
+    enum { NC = sizeof cases / sizeof cases[0], NPX = MV_W * MV_W };
+    const double eyed[3] = {(float)eye[0], (float)eye[1], (float)eye[2]};
+    const double tgd[3] = {(float)target[0], (float)target[1], (float)target[2]}, upd[3] = {0.0, 0.0, 1.0};
+    static refhit ref[NPX];
+    static double org[NPX][3], dir[NPX][3];
+    static float depth[NC][NPX];
+    isocast__camera cam;
+    refvol R;
+    int pi, k, i, ref_hits = 0, sign_hits = 0;
+    refvol_from(&R, v);
+    assert_ok(isocast__camera_setup(&cam, ISOCAST_PROJECTION_ORTHOGRAPHIC, eyed, tgd, upd, 30.0,
+                                    (double)(float)ortho_h, MV_W, MV_W));
+    for (i = 0; i < NPX; i++) {
+        isocast__camera_ray(&cam, i % MV_W, i / MV_W, org[i], dir[i]);
+        ref_trace(&R, iso, org[i], dir[i], 0.0, &ref[i]);
+        ref_hits += ref[i].hit;
+        sign_hits += ref[i].hit && ref[i].sign_change;
+    }
+    print_message("# %s: %d of %d rays hit the interpolant, %d in a cell that changes class\n", name, ref_hits, NPX,
+                  sign_hits);
+    assert_true(sign_hits > NPX / 5);
+    for (pi = 0; pi < NPREC; pi++) {
+        double tol_prec = precs[pi] == ISOCAST_PRECISION_FLOAT ? 2e-5 : DEPTH_ROUND;
+        double max_err[NC];
+        for (k = 0; k < NC; k++) {
+            method_view(v, iso, &cases[k], k % 2 ? ISOCAST_MODE_HYBRID : ISOCAST_MODE_STANDARD, precs[pi], depth[k],
+                        eye, target, ortho_h);
+            max_err[k] = 0.0;
+        }
+        for (i = 0; i < NPX; i++) {
+            const refhit *h = &ref[i];
+            double prev_err = INFINITY;
+            int prev_method = 0;
+            for (k = 0; k < NC; k++) {
+                const method_case *mc = &cases[k];
+                int has = depth[k][i] != INFINITY;
+                double t = depth[k][i], err = has && h->hit ? fabs(t - h->t) : INFINITY;
+                char what[96];
+                snprintf(what, sizeof what, "%s %s, method %d steps %d, pixel %d", name, prec_name(precs[pi]),
+                         mc->method, mc->steps, i);
+                if (has && !h->hit) fail_msg("%s: hit at %.9g where the interpolant has none", what, t);
+                if (!h->hit) continue;
+                if (mc->method == ISOCAST_INTERSECT_MARMITT) {
+                    if (!has) fail_msg("%s misses the crossing at %.9g", what, h->t);
+                } else if (h->sign_change) {
+                    if (!has) fail_msg("%s misses the crossing at %.9g in a cell that changes class", what, h->t);
+                    if (t < h->ta - tol_prec || t > h->tb + tol_prec)
+                        fail_msg("%s: hit %.9g outside the crossing's cell [%.9g, %.9g]", what, t, h->ta, h->tb);
+                } else {
+                    /* two crossings in the cell: nothing there, maybe a later hit */
+                    if (has && t < h->tb - tol_prec) fail_msg("%s: hit %.9g before the cell's end %.9g", what, t, h->tb);
+                    continue;
+                }
+                if (mc->method == ISOCAST_INTERSECT_LINEAR) {
+                    double ga = ref_interp_at(&R, iso, h, org[i], dir[i], h->ta);
+                    double gb = ref_interp_at(&R, iso, h, org[i], dir[i], h->tb);
+                    double secant = h->ta + (h->tb - h->ta) * ga / (ga - gb);
+                    if (fabs(t - secant) > tol_prec)
+                        fail_msg("%s: %.9g, the cell's secant is %.9g (root %.9g)", what, t, secant, h->t);
+                }
+                if (err > max_err[k]) max_err[k] = err;
+                /* more steps of one method never do worse (beyond the depth's rounding) */
+                if (mc->method == prev_method && err > prev_err + 2.0 * tol_prec)
+                    fail_msg("%s: |dt| %.3g, worse than %.3g with fewer steps", what, err, prev_err);
+                prev_method = mc->method;
+                prev_err = err;
+            }
+        }
+        for (k = 0; k < NC; k++)
+            print_message("# %s %-6s method %d steps %2d: max |dt| %.3g voxel\n", name, prec_name(precs[pi]),
+                          cases[k].method, cases[k].steps, max_err[k]);
+        assert_true(max_err[4] <= 1e-5 + tol_prec);     /* NEUBAUER, 64 steps */
+        assert_true(max_err[8] <= 1e-5 + tol_prec);     /* MARMITT, 12 steps */
+        assert_true(max_err[0] > 1e-3);                 /* LINEAR alone is visibly coarse here */
+    }
+    refvol_free(&R);
+}
+
+static void further_non_level_methods(void **state)
+{
+    static const tri_p p = {2.3, 1.7, 3.1};
+    const double eye1[3] = {-6.0, -4.5, 9.0}, target1[3] = {3.5, 3.5, 3.5};
+    const double eye2[3] = {-9.0, 30.0, 25.0}, target2[3] = {11.7, 12.2, 11.9};
+    isocast_volume *v;
+    (void)state;
+    /* the product field is trilinear: the interpolant is the field, and each
+     * ray meets a single cubic, with paired crossings in some cells */
+    v = tu_volume_f64(8, 8, 8, h2_field, (void *)&p);
+    check_methods_on("product", v, 0.5, eye1, target1, 11.0);
+    isocast_volume_release(v);
+    v = tu_volume_f64(24, 24, 24, sphere_sdf, &h11_sphere);
+    check_methods_on("sphere", v, 0.0, eye2, target2, 17.0);
+    isocast_volume_release(v);
 }
 
 int main(void)
@@ -1817,6 +2002,7 @@ int main(void)
         cmocka_unit_test(further_inclusive_cull),
         cmocka_unit_test(further_anisotropic_1_1_100),
         cmocka_unit_test(further_scale_invariance),
+        cmocka_unit_test(further_non_level_methods),
     };
     return cmocka_run_group_tests_name("hardcases", tests, NULL, NULL);
 }
