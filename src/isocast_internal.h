@@ -146,6 +146,8 @@ static inline void *isocast__volume_storage(isocast_volume *v) { return v->owned
 void isocast__volume_write_row(isocast_volume *v, uint32_t y, uint32_t z, const void *row);
 /* Computes the finite range and the non-finite count once the samples are in. */
 void isocast__volume_finish(isocast_volume *v);
+/* The same, for a maker that tracked them while writing the samples. */
+void isocast__volume_set_range(isocast_volume *v, double lo, double hi, uint64_t nonfinite);
 /* Validates dims and returns the sample count, or 0 with the error set in *st. */
 uint64_t isocast__checked_count(const uint32_t dims[3], isocast_scalar_type type, isocast_status *st);
 

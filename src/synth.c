@@ -29,6 +29,7 @@
  */
 #include "isocast_internal.h"
 
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -137,37 +138,72 @@ static void turb_row(const synth *s, uint32_t y, uint32_t z, double *out)
 
 /* ---- rows in parallel (pool.c) -------------------------------------------------------
  * Rows (y, z) are independent: each chunk of rows gets its own buffers.    */
-static void convert_row(const synth *s, const double *val, void *dst)
+/* The stored values' range, as isocast__volume_finish would find it. */
+typedef struct { double lo, hi; uint64_t bad; } row_stats;
+
+static void stats_add(row_stats *st, double v)
+{
+    if (!isfinite(v)) { st->bad++; return; }
+    if (v < st->lo) st->lo = v;
+    if (v > st->hi) st->hi = v;
+}
+
+/* round() for 0 <= x <= 65535, without a libm call: the fraction is exact. */
+static double round_code(double x)
+{
+    double i = (double)(int32_t)x;
+    return i + (x - i >= 0.5 ? 1.0 : 0.0);
+}
+
+static void convert_row(const synth *s, const double *val, void *dst, row_stats *st)
 {
     uint32_t x, n = s->n[0];
     double scale, maxcode = 0.0, off = 0.0;
     switch (s->type) {
     case ISOCAST_SCALAR_F32:
-        for (x = 0; x < n; x++) ((float *)dst)[x] = (float)val[x];
+        for (x = 0; x < n; x++) {
+            ((float *)dst)[x] = (float)val[x];
+            stats_add(st, (double)((float *)dst)[x]);
+        }
         return;
     case ISOCAST_SCALAR_F64:
         memcpy(dst, val, n * sizeof(double));
+        for (x = 0; x < n; x++) stats_add(st, val[x]);
         return;
     case ISOCAST_SCALAR_U8:  maxcode = 255.0; break;
     case ISOCAST_SCALAR_U16: maxcode = 65535.0; break;
     default:                 maxcode = 65535.0; off = -32768.0; break;
     }
     scale = maxcode / (s->hi - s->lo);
-    for (x = 0; x < n; x++) {
-        double c = round((val[x] - s->lo) * scale);
-        /* written so that a NaN (never produced: the parameters are
-         * validated) would still become a code, not reach the cast */
-        if (!(c >= 0.0)) c = 0.0;
-        else if (c > maxcode) c = maxcode;
-        if (s->type == ISOCAST_SCALAR_U8) ((uint8_t *)dst)[x] = (uint8_t)c;
-        else if (s->type == ISOCAST_SCALAR_U16) ((uint16_t *)dst)[x] = (uint16_t)c;
-        else ((int16_t *)dst)[x] = (int16_t)(c + off);
+    /* clamped first, then rounded: the same code as round then clamp (the
+     * bounds are integers), and a NaN (never produced: the parameters are
+     * validated) still becomes a code, not a cast; codes are finite */
+#define SYNTH_CODES(T)                                                  \
+    for (x = 0; x < n; x++) {                                           \
+        double c = (val[x] - s->lo) * scale;                            \
+        if (!(c >= 0.0)) c = 0.0;                                       \
+        else if (c > maxcode) c = maxcode;                              \
+        c = round_code(c) + off;                                        \
+        ((T *)dst)[x] = (T)c;                                           \
+        lo = c < lo ? c : lo;                                           \
+        hi = c > hi ? c : hi;                                           \
     }
+    {
+        double lo = st->lo, hi = st->hi;
+        if (s->type == ISOCAST_SCALAR_U8) { SYNTH_CODES(uint8_t) }
+        else if (s->type == ISOCAST_SCALAR_U16) { SYNTH_CODES(uint16_t) }
+        else { SYNTH_CODES(int16_t) }
+        st->lo = lo;
+        st->hi = hi;
+    }
+#undef SYNTH_CODES
 }
 
 typedef struct {
-    const synth *s;
-    int          failed;      /* a chunk could not get its buffers */
+    const synth    *s;
+    int             failed;   /* a chunk could not get its buffers */
+    pthread_mutex_t lock;     /* guards range */
+    row_stats       range;
 } row_job;
 
 static void rows_range(void *ctx, uint64_t begin, uint64_t end)
@@ -176,6 +212,7 @@ static void rows_range(void *ctx, uint64_t begin, uint64_t end)
     const synth *s = job->s;
     /* the natural values, then the native row (at most 8 bytes a sample) */
     double *val = (double *)malloc((size_t)s->n[0] * 2u * sizeof(double));
+    row_stats st = {INFINITY, -INFINITY, 0};
     uint64_t r;
     if (!val) {
         __atomic_store_n(&job->failed, 1, __ATOMIC_RELAXED);
@@ -184,22 +221,34 @@ static void rows_range(void *ctx, uint64_t begin, uint64_t end)
     for (r = begin; r < end; r++) {
         uint32_t y = (uint32_t)(r % s->n[1]), z = (uint32_t)(r / s->n[1]);
         s->row(s, y, z, val);
-        convert_row(s, val, val + s->n[0]);
+        convert_row(s, val, val + s->n[0], &st);
         isocast__volume_write_row(s->v, y, z, val + s->n[0]);
     }
     free(val);
+    pthread_mutex_lock(&job->lock);
+    if (st.lo < job->range.lo) job->range.lo = st.lo;
+    if (st.hi > job->range.hi) job->range.hi = st.hi;
+    job->range.bad += st.bad;
+    pthread_mutex_unlock(&job->lock);
 }
 
+/* Generates every row and records the stored values' range in the volume. */
 static isocast_status run_rows(synth *s, uint32_t num_threads)
 {
     row_job job;
     isocast_status st;
     job.s = s;
     job.failed = 0;
+    job.range.lo = INFINITY;
+    job.range.hi = -INFINITY;
+    job.range.bad = 0;
+    pthread_mutex_init(&job.lock, NULL);
     if (num_threads > SYNTH_MAX_THREADS) num_threads = SYNTH_MAX_THREADS;
     st = isocast__parallel_for((uint64_t)s->n[1] * s->n[2], num_threads, rows_range, &job);
+    pthread_mutex_destroy(&job.lock);
     if (st != ISOCAST_OK) return st;
     if (job.failed) return isocast__fail(ISOCAST_ERR_OUT_OF_MEMORY, "generator row buffers");
+    isocast__volume_set_range(s->v, job.range.lo, job.range.hi, job.range.bad);
     return ISOCAST_OK;
 }
 
@@ -352,7 +401,6 @@ isocast_status isocast_volume_generate(isocast_volume **out, const isocast_gener
         isocast_volume_release(s.v);
         return st;
     }
-    isocast__volume_finish(s.v);
     if (s.v->nonfinite) {   /* the parameter ranges exclude this: a bug if it happens */
         uint64_t bad = s.v->nonfinite;
         isocast_volume_release(s.v);

@@ -148,6 +148,13 @@ void isocast__volume_finish(isocast_volume *v)
     else { v->vmin = v->vmax = NAN; }
 }
 
+void isocast__volume_set_range(isocast_volume *v, double lo, double hi, uint64_t nonfinite)
+{
+    v->nonfinite = nonfinite;
+    if (lo <= hi) { v->vmin = lo; v->vmax = hi; }
+    else { v->vmin = v->vmax = NAN; }
+}
+
 isocast_status isocast_volume_create(isocast_volume **out, const isocast_volume_desc *desc)
 {
     isocast_volume_desc d;

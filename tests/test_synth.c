@@ -493,6 +493,35 @@ static void test_errors(void **state)
 }
 
 
+/* The value range a generated volume reports is that of its samples. */
+static void test_range_matches_samples(void **state)
+{
+    static const isocast_generator gens[] = {ISOCAST_GEN_MARSCHNER_LOBB, ISOCAST_GEN_SPHERE, ISOCAST_GEN_TORUS,
+                                             ISOCAST_GEN_NESTED_SPHERES, ISOCAST_GEN_TURBULENCE,
+                                             ISOCAST_GEN_HEAD_PHANTOM};
+    static const isocast_scalar_type types[] = {ISOCAST_SCALAR_U8, ISOCAST_SCALAR_U16, ISOCAST_SCALAR_I16,
+                                                ISOCAST_SCALAR_F32, ISOCAST_SCALAR_F64};
+    size_t g, t, i;
+    (void)state;
+    for (g = 0; g < sizeof gens / sizeof gens[0]; g++)
+        for (t = 0; t < sizeof types / sizeof types[0]; t++) {
+            isocast_volume *v = gen(gens[g], 23, 17, 29, types[t], (uint32_t)(t % 3));
+            isocast_volume_info info = info_of(v);
+            size_t n = 23u * 17u * 29u;
+            double *sm = all_samples(v), lo = INFINITY, hi = -INFINITY;
+            for (i = 0; i < n; i++) {
+                if (sm[i] < lo) lo = sm[i];
+                if (sm[i] > hi) hi = sm[i];
+            }
+            if (info.value_min != lo || info.value_max != hi)
+                fail_msg("generator %d type %d: range %.17g..%.17g, samples %.17g..%.17g", (int)gens[g],
+                         (int)types[t], info.value_min, info.value_max, lo, hi);
+            assert_int_equal(info.nonfinite_count, 0);
+            free(sm);
+            isocast_volume_release(v);
+        }
+}
+
 /* ---- parameter ranges ----------------------------------------------------------------
  * Every parameter is 0 (its default) or within its documented range; just
  * outside is INVALID_ARGUMENT with a message, and the range's ends give a
@@ -665,6 +694,7 @@ int main(void)
         cmocka_unit_test(test_threads_do_not_matter),
         cmocka_unit_test(test_defaults_and_small),
         cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_range_matches_samples),
         cmocka_unit_test(test_param_ranges),
         cmocka_unit_test(test_bad_params_from_reproducers),
         cmocka_unit_test(test_turbulence_golden),
