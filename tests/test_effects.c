@@ -457,8 +457,8 @@ static void ao_of_an_open_plane_is_one(void **state)
             assert_true(compared > W * H / 4);
             failures += differ;
         }
-    if (failures) fail_msg("AO darkened %d pixels of an open plane (see above)", failures);
     close_scene(r, x, v);
+    if (failures) fail_msg("AO darkened %d pixels of an open plane (see above)", failures);
 }
 
 /* A round well: solid outside radius R of the axis and below the floor at

@@ -218,10 +218,10 @@ static void check_against_ellipse(const scene *s, const ball *outline, const dou
         assert_true(in > 150);
         assert_true(out > 1500);
     }
-    if (failures) fail_msg("%s: %d floor pixels with the wrong light (see above)", what, failures);
     isocast_renderer_release(r);
     isocast_index_release(x);
     isocast_volume_release(v);
+    if (failures) fail_msg("%s: %d floor pixels with the wrong light (see above)", what, failures);
 }
 
 static void ball_shadow_is_the_ellipse(void **state)
@@ -363,11 +363,11 @@ static void shadows_match_a_brute_force_march(void **state)
         assert_true(occluded > 300);
         assert_true(open > 1500);
     }
-    if (failures) fail_msg("%d floor pixels lit otherwise than the march says (see above)", failures);
     free(g.s);
     isocast_renderer_release(r);
     isocast_index_release(x);
     isocast_volume_release(v);
+    if (failures) fail_msg("%d floor pixels lit otherwise than the march says (see above)", failures);
 }
 
 int main(void)
