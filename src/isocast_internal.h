@@ -9,6 +9,7 @@
 #include <math.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #if defined(__STDC_VERSION__) && __STDC_VERSION__ >= 201112L
 #  define ISOCAST_THREAD_LOCAL _Thread_local
@@ -157,8 +158,37 @@ static inline void *isocast__volume_storage(isocast_volume *v) { return v->owned
 void isocast__volume_write_row(isocast_volume *v, uint32_t y, uint32_t z, const void *row);
 /* Computes the finite range and the non-finite count once the samples are in. */
 void isocast__volume_finish(isocast_volume *v);
+/* The same, for a maker that tracked them while writing the samples. */
+void isocast__volume_set_range(isocast_volume *v, double lo, double hi, uint64_t nonfinite);
 /* Validates dims and returns the sample count, or 0 with the error set in *st. */
 uint64_t isocast__checked_count(const uint32_t dims[3], isocast_scalar_type type, isocast_status *st);
+
+/* ---- turbulence.c: the TURBULENCE generator ------------------------------------- */
+#define ISOCAST__TURB_MAX_OCTAVES 6
+enum { ISOCAST__TURB_VECTOR = 1, ISOCAST__TURB_AVX2 = 2 };   /* how rows are computed */
+
+typedef struct isocast__turb {
+    uint32_t n[3];
+    double   step;            /* normalised units per voxel */
+    double   inv_w;           /* 1 / the layer's half-width */
+    double   warp_freq;
+    double   zfac;            /* normalised z per isotropic normalised unit */
+    double   amp_total;       /* sum of the octave amplitudes */
+    int      octaves;
+    double   ofreq[ISOCAST__TURB_MAX_OCTAVES], oamp[ISOCAST__TURB_MAX_OCTAVES];
+    uint32_t seeds[16];
+    double   offs[16][3];
+    uint16_t pair[16][8][2];  /* gradient code, corner: its two noise terms (turbulence.c) */
+    int      path;            /* ISOCAST__TURB_*: the fastest this CPU runs */
+} isocast__turb;
+
+/* half_width and freq_scale must already be validated (synth.c). */
+void isocast__turb_setup(isocast__turb *t, const uint32_t n[3], double half_width, double freq_scale,
+                         uint64_t seed);
+/* The natural values of row (y, z): n[0] doubles in [0, 1]. */
+void isocast__turb_row(const isocast__turb *t, uint32_t y, uint32_t z, double *out);
+/* 1 if this CPU can run rows on path (tests set t->path to compare the paths). */
+int isocast__turb_path_available(int path);
 
 /* ---- phantom.c ------------------------------------------------------------------
  * The CT-like head at normalised point p ([-1,1]^3), boundary ramps w wide. */
@@ -612,7 +642,28 @@ typedef void (*isocast__range_fn)(void *ctx, uint64_t begin, uint64_t end);
 isocast_status isocast__parallel_for(uint64_t n, uint32_t num_threads, isocast__range_fn fn, void *ctx);
 
 /* ---- png.c ----------------------------------------------------------------------------------- */
+/* Write the image to path (replaced only once the whole file is written; see png.c). */
 isocast_status isocast__png_write_rgba8(const char *path, uint32_t w, uint32_t h, const uint8_t *rgba);
 isocast_status isocast__png_write_gray16(const char *path, uint32_t w, uint32_t h, const uint16_t *gray);
+
+typedef struct isocast__png_image {
+    uint32_t    w, h;
+    int         gray16;           /* 1: 16-bit grey (host order), 0: 8-bit RGBA */
+    const void *pixels;           /* rows top to bottom, tightly packed */
+} isocast__png_image;
+
+/* Failures made on purpose, for tests: after this many libpng allocations or
+ * bytes written (-1: never). */
+typedef struct isocast__png_faults {
+    long allocs_before_failure;
+    long bytes_before_failure;
+} isocast__png_faults;
+
+/* The writers behind the two above (faults may be NULL); _stream writes to
+ * an open stream and flushes it, naming it `name` in messages. */
+isocast_status isocast__png_write_file(const char *path, const isocast__png_image *img,
+                                       const isocast__png_faults *faults);
+isocast_status isocast__png_write_stream(FILE *fp, const char *name, const isocast__png_image *img,
+                                         const isocast__png_faults *faults);
 
 #endif /* ISOCAST_INTERNAL_H */
