@@ -406,9 +406,7 @@ static double tilted_plane(double px, double py, double pz, void *ud)
  * escapes, so the AO image equals the image without AO, bit for bit. */
 static void ao_of_an_open_plane_is_one(void **state)
 {
-    /* (FLOAT joins once secondary rays clear the float solve's rounding: with
-     * FLOAT some AO rays hit the plane they leave) */
-    static const int precs[] = {ISOCAST_PRECISION_DOUBLE};
+    static const int precs[] = {ISOCAST_PRECISION_FLOAT, ISOCAST_PRECISION_DOUBLE};
     static const int modes[] = {ISOCAST_MODE_STANDARD, ISOCAST_MODE_HYBRID};
     const float radius = 4.0f;
     isocast_volume *v = tu_volume_f32(40, 40, 24, tilted_plane, NULL);

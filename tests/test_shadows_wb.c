@@ -56,10 +56,8 @@ typedef struct {
     int mode, level, prec;
 } config;
 
-/* Every mode and level, in the solve precisions below.  (FLOAT joins once
- * secondary rays clear the float solve's rounding: with FLOAT, shadow rays
- * leaving the floor near the world origin hit the floor they leave.) */
-static const int shadow_precs[] = {ISOCAST_PRECISION_DOUBLE};
+/* Every mode and level, in both solve precisions. */
+static const int shadow_precs[] = {ISOCAST_PRECISION_DOUBLE, ISOCAST_PRECISION_FLOAT};
 #define NPRECS (sizeof shadow_precs / sizeof shadow_precs[0])
 #define NCONFIGS (6 * NPRECS)
 
