@@ -21,14 +21,16 @@ void isocast__secondary_origin(const isocast_index *x, const isocast__hit *hit, 
 {
     /* The true crossing lies within hit->err of p along the primary ray, so it
      * is at most err from p in any direction: stepping 2 err (plus rounding
-     * room relative to the coordinates) off the surface, on the side the
-     * secondary ray leaves into, clears it without skipping real occluders. */
+     * room relative to the coordinates, and 1e-6 voxel for the float solve,
+     * whose local coordinates resolve about 1e-7 of a cell) off the surface,
+     * on the side the secondary ray leaves into, clears it without skipping
+     * real occluders. */
     const double *sp = x->volume->spacing;
     double side = (double)n[0] * toward[0] + (double)n[1] * toward[1] + (double)n[2] * toward[2];
     double scale = sp[0] > sp[1] ? sp[0] : sp[1], off;
     int a;
     if (sp[2] > scale) scale = sp[2];
-    off = 2.0 * hit->err * scale + 1e-9 * (fabs(p[0]) + fabs(p[1]) + fabs(p[2]) + scale);
+    off = 2.0 * hit->err * scale + 1e-9 * (fabs(p[0]) + fabs(p[1]) + fabs(p[2])) + 1e-6 * scale;
     for (a = 0; a < 3; a++) org[a] = p[a] + (side >= 0.0 ? off : -off) * (double)n[a];
     *tmin = 0.0;
 }
