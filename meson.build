@@ -26,7 +26,7 @@ isocast_sources = files(
   'src/io_nrrd.c', 'src/io_nifti.c', 'src/io_metaimage.c', 'src/io_load.c', 'src/synth.c', 'src/turbulence.c',
   'src/phantom.c',
   'src/blocks.c', 'src/bono.c', 'src/index.c',
-  'src/camera.c', 'src/intersect.c', 'src/traverse.c', 'src/shade.c',
+  'src/camera.c', 'src/intersect.c', 'src/traverse.c', 'src/query.c', 'src/shade.c',
   'src/walk.c', 'src/lists.c', 'src/schedule.c', 'src/cast.c', 'src/effects.c',
   'src/pool.c', 'src/framebuffer.c', 'src/png.c',
   'src/settings.c', 'src/plan.c', 'src/frame.c', 'src/renderer.c')

@@ -3,7 +3,7 @@
 test_env = ['CMOCKA_MESSAGE_OUTPUT=TAP']
 
 black_box = ['volume', 'io', 'formats', 'synth', 'render', 'hybrid', 'effects', 'layers', 'api', 'abi_layout']
-white_box = ['index_wb', 'intersect_wb', 'png_wb', 'hardcases_wb', 'shadows_wb', 'lists_wb', 'io_wb', 'turbulence_wb']
+white_box = ['index_wb', 'intersect_wb', 'png_wb', 'hardcases_wb', 'shadows_wb', 'lists_wb', 'io_wb', 'turbulence_wb', 'query_wb']
 # The loader tests share their file writers.
 io_tests = ['io', 'formats', 'io_wb']
 

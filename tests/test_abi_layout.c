@@ -118,6 +118,12 @@ ABI_STATIC(offsetof(isocast_frame_stats, time_total_ms) == 160);
 ABI_STATIC(offsetof(isocast_frame_stats, evaluations) == 168);
 ABI_STATIC(offsetof(isocast_frame_stats, hybrid_k) == 176);
 
+ABI_STATIC(sizeof(isocast_query_desc) == 64);
+ABI_STATIC(offsetof(isocast_query_desc, flags) == 28);
+ABI_STATIC(sizeof(isocast_ray) == 64);
+ABI_STATIC(sizeof(isocast_ray_hit) == 40);
+ABI_STATIC(offsetof(isocast_ray_hit, normal) == 24);
+
 ABI_STATIC(sizeof(isocast_thread_stats) == 72);
 ABI_STATIC(offsetof(isocast_thread_stats, rays_cast) == 8);
 ABI_STATIC(offsetof(isocast_thread_stats, tasks) == 48);

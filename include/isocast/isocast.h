@@ -390,6 +390,62 @@ typedef struct isocast_index_info {
  * ABI_MISMATCH.  Since 0.1.                                                 */
 ISOCAST_API isocast_status isocast_index_get_info(const isocast_index *index, isocast_index_info *out);
 
+/* ==== Ray queries ===========================================================
+ * Where caller-given rays meet an isosurface, with no renderer: for picking,
+ * measurement, and other renderers (path tracers, game engines), the way
+ * they call a BVH library.  The rays go through the index's standard
+ * traversal, so a query returns exactly the hit a renderer frame finds for
+ * the same world ray (DEPTH is its t as a float, CELL its cell).  Stateless
+ * and thread-safe: any number of threads may query one index at once.     */
+typedef struct isocast_query_desc {
+    size_t   size;          /* sizeof(isocast_query_desc)                         */
+    double   isovalue;
+    int32_t  accuracy;      /* isocast_accuracy; 0 => BALANCED                    */
+    int32_t  precision;     /* isocast_precision; 0 => FLOAT                      */
+    int32_t  normal_method; /* isocast_normal_method; 0 => CENTRAL                */
+    uint32_t flags;         /* ISOCAST_QUERY_* bits                                */
+    uint64_t reserved[4];   /* must be zero                                       */
+} isocast_query_desc;
+
+#ifdef __cplusplus
+#  define ISOCAST_QUERY_DESC_INIT ([] { isocast_query_desc init_ = {}; init_.size = sizeof init_; return init_; }())
+#else
+#  define ISOCAST_QUERY_DESC_INIT { .size = sizeof(isocast_query_desc) }
+#endif
+
+typedef enum isocast_query_flag {
+    ISOCAST_QUERY_ANY_HIT    = 1 << 0,  /* occlusion: whether some crossing lies in
+                                           [tnear, tfar]; t is a crossing, not
+                                           refined, and no normal is computed    */
+    ISOCAST_QUERY_NO_NORMALS = 1 << 1   /* skip the normals (cheaper)            */
+} isocast_query_flag;
+
+/* A world ray o + t d for t in [tnear, tfar]; d need not be unit length (t
+ * is then in units of |d|).  Plain value type: frozen.                     */
+typedef struct isocast_ray {
+    double org[3], dir[3];
+    double tnear, tfar;
+} isocast_ray;
+
+/* What a ray met.  Plain value type: frozen.                               */
+typedef struct isocast_ray_hit {
+    double   t;             /* the first crossing; INFINITY: none               */
+    double   error;         /* bound on |t - the crossing's true t| from the
+                               solver's bracket (tight at EXACT; FAST may have
+                               missed an earlier pair of crossings in a cell)  */
+    uint64_t cell;          /* linear index x + cx*(y + cy*z) of the hit cell
+                               (cx = dims[0]-1, ...); UINT64_MAX: none          */
+    float    normal[3];     /* unit world normal facing against dir; 0: none    */
+    uint32_t reserved32;
+} isocast_ray_hit;
+
+/* Traces count rays against desc's isovalue.  Errors: INVALID_ARGUMENT
+ * (NULL with count > 0, a bad level, precision or normal method, a
+ * non-finite isovalue), ABI_MISMATCH.  A ray with non-finite or zero
+ * direction, or an empty [tnear, tfar], simply has no hit.  Since 0.2.      */
+ISOCAST_API isocast_status isocast_index_intersect(const isocast_index *index, const isocast_query_desc *desc,
+                                                   const isocast_ray *rays, isocast_ray_hit *hits, size_t count);
+
 /* ==== Renderer ==============================================================
  * Thread safety: all renderer functions may be called from any thread; they
  * are serialised internally.  At most one frame per renderer is in flight.

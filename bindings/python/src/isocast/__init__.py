@@ -192,6 +192,11 @@ class Curve(IntEnum):
     HILBERT = 1
 
 
+class QueryFlag(IntEnum):
+    ANY_HIT = 1
+    NO_NORMALS = 2
+
+
 class ParamType(IntEnum):
     INT = 1
     FLOAT = 2
@@ -971,6 +976,42 @@ class Index(_Handle):
         with self._held() as p:
             lib.isocast_index_get_info(p, byref(s))
         return IndexInfo(**_to_python(s))
+
+    def intersect(self, origins, directions, isovalue, tnear=0.0, tfar=float("inf"), accuracy=None,
+                  precision=None, normal_method=None, any_hit=False, normals=True):
+        """Where world rays meet the isosurface (isocast_index_intersect): the
+        hit a renderer frame finds for the same ray.  ``origins`` and
+        ``directions`` are (N, 3) arrays (directions need not be unit length:
+        t is in units of their length); ``tnear``/``tfar`` scalars or (N,)
+        arrays.  Returns a dict of numpy arrays: ``t`` (N,) (inf: no hit),
+        ``error`` (N,) (bound on |t - the crossing|), ``cell`` (N,) uint64
+        (2**64-1: no hit), ``normal`` (N, 3) float32 (zeros with any_hit or
+        normals=False).  ``any_hit`` answers occlusion only (t unrefined).
+        Needs numpy.  Thread-safe: threads may query one index at once."""
+        np = _numpy()
+        o = np.ascontiguousarray(origins, dtype=np.float64).reshape(-1, 3)
+        d = np.ascontiguousarray(directions, dtype=np.float64).reshape(-1, 3)
+        if o.shape != d.shape:
+            raise ValueError("origins and directions must have the same shape, got %s and %s" % (o.shape, d.shape))
+        n = o.shape[0]
+        rays = np.zeros(n, dtype=[("org", "<f8", 3), ("dir", "<f8", 3), ("tnear", "<f8"), ("tfar", "<f8")])
+        rays["org"] = o
+        rays["dir"] = d
+        rays["tnear"] = tnear
+        rays["tfar"] = tfar
+        hits = np.zeros(n, dtype=[("t", "<f8"), ("error", "<f8"), ("cell", "<u8"), ("normal", "<f4", 3),
+                                  ("reserved32", "<u4")])
+        desc = _ffi.QueryDesc(isovalue=_real(isovalue, "isovalue"),
+                              accuracy=_i32(accuracy or 0, "accuracy"),
+                              precision=_i32(precision or 0, "precision"),
+                              normal_method=_i32(normal_method or 0, "normal_method"),
+                              flags=(1 if any_hit else 0) | (0 if normals else 2))
+        assert rays.itemsize == ctypes.sizeof(_ffi.Ray) and hits.itemsize == ctypes.sizeof(_ffi.RayHit)
+        with self._held() as p:
+            lib.isocast_index_intersect(p, byref(desc), rays.ctypes.data_as(ctypes.POINTER(_ffi.Ray)),
+                                        hits.ctypes.data_as(ctypes.POINTER(_ffi.RayHit)), n)
+        return {"t": hits["t"].copy(), "error": hits["error"].copy(), "cell": hits["cell"].copy(),
+                "normal": hits["normal"].copy()}
 
 
 class FrameEventInfo(object):

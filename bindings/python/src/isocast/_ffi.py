@@ -120,6 +120,21 @@ class IndexDesc(_Versioned):
                 ("reserved", c_uint64 * 4)]
 
 
+class QueryDesc(_Versioned):
+    _fields_ = [("size", c_size_t), ("isovalue", c_double), ("accuracy", c_int),
+                ("precision", c_int), ("normal_method", c_int), ("flags", c_uint32),
+                ("reserved", c_uint64 * 4)]
+
+
+class Ray(Structure):
+    _fields_ = [("org", c_double * 3), ("dir", c_double * 3), ("tnear", c_double), ("tfar", c_double)]
+
+
+class RayHit(Structure):
+    _fields_ = [("t", c_double), ("error", c_double), ("cell", c_uint64), ("normal", c_float * 3),
+                ("reserved32", c_uint32)]
+
+
 class IndexInfo(_Versioned):
     _fields_ = [("size", c_size_t), ("block_size", c_uint32), ("blocks", c_uint32 * 3),
                 ("num_blocks", c_uint64), ("num_bono_nodes", c_uint64),
@@ -195,6 +210,7 @@ STRUCTS = {
     "isocast_load_desc": LoadDesc,
     "isocast_volume_info": VolumeInfo, "isocast_index_desc": IndexDesc,
     "isocast_index_info": IndexInfo, "isocast_light": Light,
+    "isocast_query_desc": QueryDesc, "isocast_ray": Ray, "isocast_ray_hit": RayHit,
     "isocast_isosurface": IsoSurface, "isocast_frame_plan": FramePlan,
     "isocast_frame_stats": FrameStats,
     "isocast_thread_stats": ThreadStats, "isocast_frame_info": FrameInfo,
@@ -283,6 +299,8 @@ PROTOTYPES = [
     ("isocast_index_retain", [IndexP], IndexP, False),
     ("isocast_index_release", [IndexP], None, False),
     ("isocast_index_get_info", [IndexP, POINTER(IndexInfo)], _ST, True),
+    ("isocast_index_intersect", [IndexP, POINTER(QueryDesc), POINTER(Ray), POINTER(RayHit), c_size_t],
+     _ST, True),
     # renderer
     ("isocast_renderer_create", [POINTER(RendererP), IndexP], _ST, True),
     ("isocast_renderer_retain", [RendererP], RendererP, False),

@@ -188,6 +188,42 @@ pub struct isocast_index_desc {
     pub reserved: [u64; 4],
 }
 
+/// Set `size` to `size_of::<isocast_query_desc>()` (`ISOCAST_QUERY_DESC_INIT`).
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct isocast_query_desc {
+    pub size: usize,
+    pub isovalue: f64,
+    pub accuracy: i32,
+    pub precision: i32,
+    pub normal_method: i32,
+    pub flags: u32,
+    pub reserved: [u64; 4],
+}
+
+pub type isocast_query_flag = c_int;
+pub const ISOCAST_QUERY_ANY_HIT: isocast_query_flag = 1;
+pub const ISOCAST_QUERY_NO_NORMALS: isocast_query_flag = 2;
+
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct isocast_ray {
+    pub org: [f64; 3],
+    pub dir: [f64; 3],
+    pub tnear: f64,
+    pub tfar: f64,
+}
+
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct isocast_ray_hit {
+    pub t: f64,
+    pub error: f64,
+    pub cell: u64,
+    pub normal: [f32; 3],
+    pub reserved32: u32,
+}
+
 /// Set `size` to `size_of::<isocast_index_info>()` (`ISOCAST_INDEX_INFO_INIT`).
 #[repr(C)]
 #[derive(Debug, Clone, Copy)]
@@ -479,6 +515,13 @@ extern "C" {
     pub fn isocast_index_retain(index: *mut isocast_index) -> *mut isocast_index;
     pub fn isocast_index_release(index: *mut isocast_index);
     pub fn isocast_index_get_info(index: *const isocast_index, out: *mut isocast_index_info) -> isocast_status;
+    pub fn isocast_index_intersect(
+        index: *const isocast_index,
+        desc: *const isocast_query_desc,
+        rays: *const isocast_ray,
+        hits: *mut isocast_ray_hit,
+        count: usize,
+    ) -> isocast_status;
 
     pub fn isocast_renderer_create(out: *mut *mut isocast_renderer, index: *mut isocast_index) -> isocast_status;
     pub fn isocast_renderer_retain(r: *mut isocast_renderer) -> *mut isocast_renderer;

@@ -720,6 +720,7 @@ fn all_symbols_link() {
         isocast_index_retain,
         isocast_index_release,
         isocast_index_get_info,
+        isocast_index_intersect,
         isocast_renderer_create,
         isocast_renderer_retain,
         isocast_renderer_release,
@@ -854,6 +855,10 @@ fn lp64_layout() {
         layout!(isocast_thread_stats, 72, 8, { size: 0, rays_cast: 8, traversal_steps: 16,
             cells_tested: 24, hits: 32, blocks_projected: 40, tasks: 48, time_phase1_ms: 56,
             time_phase2_ms: 64 }),
+        layout!(isocast_query_desc, 64, 8, { size: 0, isovalue: 8, accuracy: 16, precision: 20,
+            normal_method: 24, flags: 28, reserved: 32 }),
+        layout!(isocast_ray, 64, 8, { org: 0, dir: 24, tnear: 48, tfar: 56 }),
+        layout!(isocast_ray_hit, 40, 8, { t: 0, error: 8, cell: 16, normal: 24, reserved32: 36 }),
         layout!(isocast_frame_info, 72, 8, { size: 0, frame_id: 8, event: 16, status: 20, progress: 24,
             tiles_done: 28, tiles_total: 32, width: 36, height: 40, rgba8: 48, depth: 56, stats: 64 }),
     ];

@@ -1,6 +1,6 @@
 //! [`Index`]: the immutable acceleration structure over a volume.
-use crate::error::check;
-use crate::{sys, Result, Volume};
+use crate::error::{check, Error};
+use crate::{sys, Accuracy, NormalMethod, Precision, Result, Volume};
 use std::fmt;
 use std::mem::size_of;
 use std::ptr::{self, NonNull};
@@ -19,6 +19,35 @@ pub struct IndexInfo {
     pub sample_bytes: u64,
     /// Wall time of the build.
     pub build_ms: f64,
+}
+
+/// A world ray `org + t dir` for `t` in `[tnear, tfar]` (`isocast_ray`).
+pub type Ray = sys::isocast_ray;
+/// What a ray met (`isocast_ray_hit`): `t` is infinite and `cell` `u64::MAX`
+/// where nothing was hit.
+pub type RayHit = sys::isocast_ray_hit;
+
+/// How [`Index::intersect`] traces (`isocast_query_desc`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct QueryOptions {
+    pub isovalue: f64,
+    /// None: BALANCED.
+    pub accuracy: Option<Accuracy>,
+    /// None: FLOAT.
+    pub precision: Option<Precision>,
+    /// None: CENTRAL.
+    pub normal_method: Option<NormalMethod>,
+    /// Occlusion only: whether some crossing lies in the range (t unrefined, no normal).
+    pub any_hit: bool,
+    /// Compute the normals (off is cheaper).
+    pub normals: bool,
+}
+
+impl QueryOptions {
+    /// First hits against `isovalue` at the default level, with normals.
+    pub fn new(isovalue: f64) -> QueryOptions {
+        QueryOptions { isovalue, accuracy: None, precision: None, normal_method: None, any_hit: false, normals: true }
+    }
 }
 
 /// The immutable acceleration structure over a volume; keeps the volume alive
@@ -47,6 +76,31 @@ impl Index {
     /// [`Index::build`] with the defaults.
     pub fn new(volume: &Volume) -> Result<Index> {
         Index::build(volume, 0, 0)
+    }
+
+    /// Where each ray meets the isosurface (`isocast_index_intersect`): the
+    /// hit a renderer frame finds for the same world ray.  `hits` must be as
+    /// long as `rays`.  Thread-safe: threads may query one index at once.
+    pub fn intersect(&self, opts: &QueryOptions, rays: &[Ray], hits: &mut [RayHit]) -> Result<()> {
+        if rays.len() != hits.len() {
+            return Err(Error::local(
+                sys::ISOCAST_ERR_INVALID_ARGUMENT,
+                format!("{} rays but room for {} hits", rays.len(), hits.len()),
+            ));
+        }
+        let desc = sys::isocast_query_desc {
+            size: size_of::<sys::isocast_query_desc>(),
+            isovalue: opts.isovalue,
+            accuracy: opts.accuracy.map_or(0, |a| a.raw()),
+            precision: opts.precision.map_or(0, |p| p.raw()),
+            normal_method: opts.normal_method.map_or(0, |n| n.raw()),
+            flags: (if opts.any_hit { sys::ISOCAST_QUERY_ANY_HIT } else { 0 }
+                | if opts.normals { 0 } else { sys::ISOCAST_QUERY_NO_NORMALS }) as u32,
+            reserved: [0; 4],
+        };
+        check(unsafe {
+            sys::isocast_index_intersect(self.0.as_ptr(), &desc, rays.as_ptr(), hits.as_mut_ptr(), rays.len())
+        })
     }
 
     pub fn info(&self) -> IndexInfo {

@@ -49,7 +49,7 @@ pub use enums::{
 };
 pub use error::{last_error_message, status_name, Error, ErrorKind, Result};
 pub use frame::{Flow, FrameStats, Progress, ThreadStats};
-pub use index::{Index, IndexInfo};
+pub use index::{Index, IndexInfo, QueryOptions, Ray, RayHit};
 pub use renderer::Renderer;
 pub use scene::{FramePlan, IsoSurface, Light};
 pub use volume::{GeneratorDesc, Grid, RawDesc, Scalar, Volume, VolumeInfo};

@@ -387,6 +387,7 @@ fn safe_enums_cover_the_raw_constants() {
             ]
             .contains(&VolumeFlags(v as u32)),
             "isocast_frame_event" => true, // handled inside the callback trampoline
+            "isocast_query_flag" => v == sys::ISOCAST_QUERY_ANY_HIT || v == sys::ISOCAST_QUERY_NO_NORMALS, // QueryOptions
             "isocast_status" => {
                 v == 0 || (Error { code: v, name: String::new(), message: String::new() }).kind() != ErrorKind::Other
             }
