@@ -351,22 +351,13 @@ typedef struct view { isocast_vec3f eye, target, up; float fovy; } view;
 
 static view make_view(const isocast_volume *v, double phi_deg, double theta_deg)
 {
-    const double deg = 3.14159265358979323846 / 180.0;
-    double c[3], r2 = 0.0, dist, ph = phi_deg * deg, th = theta_deg * deg;
+    double eye[3], target[3], up[3], fovy;
     view w;
-    int a;
-    for (a = 0; a < 3; a++) {
-        double ext = (double)(v->dims[a] > 1 ? v->dims[a] - 1 : 1) * v->spacing[a];
-        c[a] = v->origin[a] + 0.5 * (double)(v->dims[a] - 1) * v->spacing[a];
-        r2 += 0.25 * ext * ext;
-    }
-    dist = sqrt(r2) / sin(0.5 * 30.0 * deg);
-    w.eye.x = (float)(c[0] + dist * sin(ph) * cos(th));
-    w.eye.y = (float)(c[1] + dist * sin(ph) * sin(th));
-    w.eye.z = (float)(c[2] + dist * cos(ph));
-    w.target.x = (float)c[0]; w.target.y = (float)c[1]; w.target.z = (float)c[2];
-    w.up.x = 0.0f; w.up.y = 0.0f; w.up.z = 1.0f;
-    w.fovy = 30.0f;
+    isocast__orbit(v, phi_deg, theta_deg, 1.0, eye, target, up, &fovy);
+    w.eye.x = (float)eye[0]; w.eye.y = (float)eye[1]; w.eye.z = (float)eye[2];
+    w.target.x = (float)target[0]; w.target.y = (float)target[1]; w.target.z = (float)target[2];
+    w.up.x = (float)up[0]; w.up.y = (float)up[1]; w.up.z = (float)up[2];
+    w.fovy = (float)fovy;
     return w;
 }
 

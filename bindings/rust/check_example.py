@@ -25,11 +25,12 @@ cargo or the C example is missing; never a silent pass.
 import glob
 import os
 import shutil
-import struct
 import subprocess
 import sys
 import time
-import zlib
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools", "tests"))
+import pngread  # noqa: E402  (the one PNG reader of the tests)
 
 SKIP = 77
 
@@ -45,49 +46,19 @@ def fail(reason):
 
 
 def decode_png(path):
-    """(width, height, rows of RGBA bytes) of an 8-bit RGB/RGBA, non-interlaced PNG."""
-    data = open(path, "rb").read()
-    if data[:8] != b"\x89PNG\r\n\x1a\n":
-        fail("%s is not a PNG" % path)
-    pos, idat, hdr = 8, b"", None
-    while pos < len(data):
-        (n,) = struct.unpack(">I", data[pos:pos + 4])
-        kind, body = data[pos + 4:pos + 8], data[pos + 8:pos + 8 + n]
-        if zlib.crc32(kind + body) != struct.unpack(">I", data[pos + 8 + n:pos + 12 + n])[0]:
-            fail("%s: bad CRC in chunk %r" % (path, kind))
-        if kind == b"IHDR":
-            hdr = struct.unpack(">IIBBBBB", body)
-        elif kind == b"IDAT":
-            idat += body
-        pos += 12 + n
-    width, height, depth, ctype, _, _, interlace = hdr
-    if depth != 8 or ctype not in (2, 6) or interlace:
-        fail("%s: depth %d, colour type %d, interlace %d: not decoded here" % (path, depth, ctype, interlace))
-    bpp = 4 if ctype == 6 else 3
-    raw, stride = zlib.decompress(idat), width * bpp
-    rows, prev = [], bytearray(stride)
-    for y in range(height):
-        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
-        for i in range(stride):
-            a = line[i - bpp] if i >= bpp else 0
-            b, c = prev[i], prev[i - bpp] if i >= bpp else 0
-            if f == 1:
-                line[i] = (line[i] + a) & 255
-            elif f == 2:
-                line[i] = (line[i] + b) & 255
-            elif f == 3:
-                line[i] = (line[i] + (a + b) // 2) & 255
-            elif f == 4:
-                p = a + b - c
-                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
-                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
-            elif f != 0:
-                fail("%s: filter type %d" % (path, f))
-        prev = line
-        if bpp == 3:                               # as RGBA, opaque
-            line = b"".join(bytes(line[i:i + 3]) + b"\xff" for i in range(0, stride, 3))
-        rows.append(bytes(line))
-    return width, height, rows
+    """(width, height, rows of RGBA bytes) of an 8-bit RGB/RGBA PNG (tools/tests/pngread.py)."""
+    try:
+        im = pngread.read(path)
+    except ValueError as e:
+        fail(str(e))
+    if im.depth != 8 or im.channels not in (3, 4):
+        fail("%s: depth %d, %d channels: not compared here" % (path, im.depth, im.channels))
+    rows = []
+    for r in im.rows:
+        if im.channels == 3:                       # as RGBA, opaque
+            r = [v for i in range(0, len(r), 3) for v in (r[i], r[i + 1], r[i + 2], 255)]
+        rows.append(bytes(r))
+    return im.width, im.height, rows
 
 
 def compare(rs_png, c_png):

@@ -1,4 +1,5 @@
-"""A small PNG reader for the tools' tests (stdlib only: zlib and struct).
+"""A small PNG reader for the tests (stdlib only: zlib and struct): the
+tools' tests, the Rust example check and the Python binding's tests use it.
 
 Reads non-interlaced 8- or 16-bit grey, RGB, grey+alpha and RGBA images,
 which is every PNG the tools and the library write; it is independent of
@@ -31,7 +32,11 @@ def _paeth(a, b, c):
 
 def read(path):
     with open(path, 'rb') as f:
-        data = f.read()
+        return decode(f.read(), path)
+
+
+def decode(data, path='PNG data'):
+    """The Image of the PNG file held in `data` (bytes)."""
     if data[:8] != b'\x89PNG\r\n\x1a\n':
         raise ValueError('%s: not a PNG file' % path)
     pos, idat, header = 8, [], None

@@ -1,15 +1,18 @@
 """isocast.render(): a numpy array in, an RGBA image out, in one call; and
 Renderer._repr_png_ for Jupyter."""
 import gc
-import struct
+import os
+import sys
 import weakref
-import zlib
 
 import pytest
 
 import isocast
 from isocast import Channel, IsocastError, Param, Status
 from conftest import configure
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "tools", "tests"))
+import pngread  # noqa: E402  (the tests' one PNG reader, independent of libpng)
 
 np = pytest.importorskip("numpy")
 
@@ -116,46 +119,11 @@ def test_render_argument_errors():
 
 # ---- Jupyter -----------------------------------------------------------------------
 def _decode_png(data):
-    """A small independent PNG reader for 8-bit RGBA: (width, height, rows)."""
-    assert data[:8] == b"\x89PNG\r\n\x1a\n"
-    pos, idat, ihdr = 8, b"", None
-    while pos < len(data):
-        n, kind = struct.unpack(">I4s", data[pos:pos + 8])
-        body = data[pos + 8:pos + 8 + n]
-        assert zlib.crc32(kind + body) == struct.unpack(">I", data[pos + 8 + n:pos + 12 + n])[0]
-        if kind == b"IHDR":
-            ihdr = struct.unpack(">IIBBBBB", body)
-        elif kind == b"IDAT":
-            idat += body
-        pos += 12 + n
-        if kind == b"IEND":
-            break
-    w, h, depth, color_type, _, _, interlace = ihdr
-    assert (depth, color_type, interlace) == (8, 6, 0)    # 8-bit RGBA, not interlaced
-    raw, bpp, stride = zlib.decompress(idat), 4, w * 4
-    assert len(raw) == h * (stride + 1)
-    out, prev = bytearray(), bytearray(stride)
-    for y in range(h):
-        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
-        for i in range(stride):
-            left = line[i - bpp] if i >= bpp else 0
-            up, ul = prev[i], prev[i - bpp] if i >= bpp else 0
-            if f == 1:
-                line[i] = (line[i] + left) & 255
-            elif f == 2:
-                line[i] = (line[i] + up) & 255
-            elif f == 3:
-                line[i] = (line[i] + (left + up) // 2) & 255
-            elif f == 4:
-                p = left + up - ul
-                pa, pb, pc = abs(p - left), abs(p - up), abs(p - ul)
-                pred = left if pa <= pb and pa <= pc else (up if pb <= pc else ul)
-                line[i] = (line[i] + pred) & 255
-            else:
-                assert f == 0, "unknown PNG filter %d" % f
-        out += line
-        prev = line
-    return w, h, bytes(out)
+    """(width, height, RGBA bytes) of an 8-bit RGBA PNG, decoded without libpng
+    (tools/tests/pngread.py, the tests' one PNG reader)."""
+    im = pngread.decode(data)
+    assert (im.depth, im.channels) == (8, 4)
+    return im.width, im.height, b"".join(bytes(r) for r in im.rows)
 
 
 def test_repr_png_is_the_last_finished_frame(renderer):
