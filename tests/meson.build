@@ -100,3 +100,6 @@ if isocast_cargo.found()
        depends: is_variable('isocast_minimal') ? [libisocast, isocast_minimal] : [libisocast],
        suite: 'bindings', timeout: 600)
 endif
+
+# ---- Failure injection (suite 'fault'): every allocation failing in turn
+subdir('fault')
