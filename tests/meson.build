@@ -2,7 +2,7 @@
 # tests (suffix _wb) link the static copy of the sources.
 test_env = ['CMOCKA_MESSAGE_OUTPUT=TAP']
 
-black_box = ['volume', 'io', 'synth', 'render', 'hybrid', 'effects', 'api', 'abi_layout']
+black_box = ['volume', 'io', 'synth', 'render', 'hybrid', 'effects', 'api', 'abi_layout', 'concurrency']
 white_box = ['index_wb', 'intersect_wb', 'png_wb', 'hardcases_wb', 'shadows_wb']
 
 foreach name : black_box
