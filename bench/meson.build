@@ -73,3 +73,12 @@ isocast_bench_base = executable('isocast-bench-base', 'base_bench.c',
   dependencies: [isocast_dep, threads_dep, m_dep])
 test('bench-base-smoke', isocast_bench_base, suite: 'bench', timeout: 60,
   args: ['--size', '24', '--image', '48', '--frames', '1'])
+
+# isocast-bench-soak: thousands of frames changing isovalue and view, and
+# hundreds of whole create/render/release cycles; fails (exit 3) if the
+# resident set grows after the warm-up (docs/bench/soak.md).
+isocast_bench_soak = executable('isocast-bench-soak', 'soak_bench.c',
+  dependencies: [isocast_dep, m_dep])
+test('bench-soak-smoke', isocast_bench_soak, suite: 'bench', timeout: 120,
+  args: ['--frames', '300', '--cycles', '20', '--size', '24', '--image', '32', '--threads', '2',
+         '--sample-every', '50', '--warmup', '30', '--max-slope-kb', '1024'])
