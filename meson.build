@@ -71,6 +71,9 @@ endif
 if get_option('bench')
   subdir('bench')
 endif
+if get_option('fuzz')
+  subdir('tests/fuzz')
+endif
 cmocka_dep = dependency('cmocka', required: get_option('tests'))
 if cmocka_dep.found()
   subdir('tests')
