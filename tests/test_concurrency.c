@@ -279,7 +279,8 @@ static void cancel_at_every_progress_event(void **state)
             memset(&c, 0, sizeof c);
             assert_ok(isocast_renderer_render_sync(r, count_events, &c));
             total = c.progress;
-            print_message("%d thread%s, mode %d: %d progress events\n", threads, threads > 1 ? "s" : "", mode, total);
+            print_message("# %d thread%s, mode %d: %d progress events\n", threads, threads > 1 ? "s" : "", mode,
+                          total);
             assert_true(total >= (threads == 1 ? 4 : 1));   /* 2 threads: thread 0 may get few tiles */
             assert_int_equal(c.done, 1);
             ref = read_color(r, size);
@@ -454,7 +455,7 @@ static void wait_while_another_thread_cancels(void **state)
         }
         isocast_renderer_release(r);
     }
-    print_message("wait/cancel race: %d frames cancelled, %d completed first\n", cancelled, completed);
+    print_message("# wait/cancel race: %d frames cancelled, %d completed first\n", cancelled, completed);
     isocast_index_release(x);
 }
 
@@ -531,7 +532,7 @@ static void one_renderer_many_callers(void **state)
         if (c.bad) fail_msg("%d unexpected statuses, e.g. %s", c.bad, isocast_status_name(c.bad_status));
         assert_int_equal(c.started + c.busy, 3 * c.rounds);
         assert_true(c.started >= 1);
-        print_message("mode %d: %d frames started, %d renders found one in flight; reads: %d OK, %d in flight\n",
+        print_message("# mode %d: %d frames started, %d renders found one in flight; reads: %d OK, %d in flight\n",
                       mode, c.started, c.busy, c.reads_ok, c.reads_busy);
         isocast_renderer_release(c.r);
     }

@@ -381,7 +381,7 @@ static void inject_all(int which, uint32_t threads)
         check_run(sc, threads, n, &res, reference[which][threads - 1]);
         if (fault_injected_site() >= 0) { if (res.st == ISOCAST_OK) survived++; else errors++; }
     }
-    print_message("%s, %u thread%s: %llu hooked calls; %llu injected failures ended in an error, "
+    print_message("# %s, %u thread%s: %llu hooked calls; %llu injected failures ended in an error, "
                   "%llu succeeded with identical output\n", sc->name, threads, threads > 1 ? "s" : "",
                   (unsigned long long)total, (unsigned long long)errors, (unsigned long long)survived);
 }
@@ -401,11 +401,11 @@ static void test_report_sites(void **s)
     int i, n = fault_num_sites(), both = 0;
     (void)s;
     assert_true(n > 0 && n <= MAX_SITES);
-    print_message("%d distinct call sites reached:\n", n);
+    print_message("# %d distinct call sites reached:\n", n);
     for (i = 0; i < n; i++) {
         const char *what = site_errors[i] && site_survived[i] ? "error or success"
                          : site_survived[i] ? "success (degrades)" : site_errors[i] ? "error" : "never failed";
-        print_message("  %-58s %8llu calls (all runs)  failure -> %s\n", fault_site_name(i),
+        print_message("#   %-58s %8llu calls (all runs)  failure -> %s\n", fault_site_name(i),
                       (unsigned long long)fault_site_calls(i), what);
         both += site_errors[i] || site_survived[i];
     }
