@@ -163,12 +163,26 @@ void fz_fail(const char *fmt, ...)
     abort();
 }
 
+static int verbose(void)
+{
+    static int v = -1;
+    if (v < 0) v = getenv("ISOCAST_FUZZ_VERBOSE") != NULL;
+    return v;
+}
+
+void fz_log(const char *fmt, ...)
+{
+    va_list ap;
+    if (!verbose()) return;
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+}
+
 void fz_check_status(isocast_status st, const char *what)
 {
-    static int verbose = -1;
     const char *msg;
-    if (verbose < 0) verbose = getenv("ISOCAST_FUZZ_VERBOSE") != NULL;
-    if (verbose) fprintf(stderr, "  %s: %s%s%s\n", what, isocast_status_name(st), st ? ": " : "",
+    if (verbose()) fprintf(stderr, "  %s: %s%s%s\n", what, isocast_status_name(st), st ? ": " : "",
                          st ? isocast_last_error_message() : "");
     if (st == ISOCAST_OK) return;
     if (st > 0) fz_fail("%s returned the positive status %d", what, (int)st);

@@ -35,6 +35,9 @@ uint32_t fz_dim(fz *f);
  * byte of the tail is set.  Valid until the next call. */
 void *fz_versioned(const void *s, size_t real, size_t claimed, int dirty);
 
+/* Prints to stderr when ISOCAST_FUZZ_VERBOSE is set (to follow an input). */
+void fz_log(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+
 /* True when ISOCAST_FUZZ_SKIP_KNOWN is set: the harnesses then skip inputs
  * that reach defects already reported (listed in tests/fuzz/README.md), so
  * that a long run can look for new ones.  CI never sets it. */

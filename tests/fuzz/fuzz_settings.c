@@ -6,8 +6,9 @@
  * fuzzed counts, element sizes and contents; set_orbit; getters; get_plan;
  * read_channel with fuzzed sizes; and frames (synchronous, or started and
  * cancelled from the callback at the k-th event).  The renderer is new for
- * each input, on one of three 8^3 volumes made once.  The input ends with a
- * frame in each mode.
+ * each input, on one of three small volumes made once.  The input ends with
+ * the same frame rendered in STANDARD mode (2 threads) and in HYBRID mode
+ * (2 threads, then 1), which must agree bit for bit in every channel.
  *
  * Checks: every status is OK or a negative known status with a message; a
  * setter that says OK is read back by its getter unchanged; the callback's
@@ -90,6 +91,7 @@ static void op_set_int(isocast_renderer *r, fz *f)
     isocast_param p = pick_param(f);
     int32_t v = fz_int(f), back;
     isocast_status st = isocast_renderer_set_int(r, p, v);
+    fz_log("set_int(%d, %d)\n", (int)p, v);
     fz_check_status(st, "set_int");
     if (st != ISOCAST_OK) return;
     st = isocast_renderer_get_int(r, p, &back);
@@ -101,7 +103,12 @@ static void op_set_double(isocast_renderer *r, fz *f, int as_float)
 {
     isocast_param p = pick_param(f);
     double v = as_float ? (double)fz_float(f) : fz_double(f), back;
-    isocast_status st = as_float ? isocast_renderer_set_float(r, p, (float)v) : isocast_renderer_set_double(r, p, v);
+    isocast_status st;
+    if (fz_skip_known() && (p == ISOCAST_PARAM_CAMERA_FOVY || p == ISOCAST_PARAM_CAMERA_ORTHO_HEIGHT) &&
+        v > 0.0 && v < 1e-300)
+        return;                            /* known: a camera whose half extent is 0 */
+    st = as_float ? isocast_renderer_set_float(r, p, (float)v) : isocast_renderer_set_double(r, p, v);
+    fz_log("set_%s(%d, %.17g)\n", as_float ? "float" : "double", (int)p, v);
     fz_check_status(st, as_float ? "set_float" : "set_double");
     if (st != ISOCAST_OK) return;
     if (!isfinite(v)) fz_fail("set_%s(%d, %g) accepted a non-finite value", as_float ? "float" : "double", (int)p, v);
@@ -122,6 +129,7 @@ static void op_set_vec3(isocast_renderer *r, fz *f)
     isocast_param p = pick_param(f);
     isocast_vec3f v = fz_vec3(f), back;
     isocast_status st = isocast_renderer_set_vec3(r, p, v);
+    fz_log("set_vec3(%d, %.9g %.9g %.9g)\n", (int)p, v.x, v.y, v.z);
     fz_check_status(st, "set_vec3");
     if (st != ISOCAST_OK) return;
     st = isocast_renderer_get_vec3(r, p, &back);
@@ -156,6 +164,8 @@ static void op_set_lights(isocast_renderer *r, fz *f)
         l.vector = fz_vec3(f);
         l.color = fz_vec3(f);
         l.cast_shadows = fz_u8(f) & 1 ? fz_u32(f) | 1u : 0u;
+        fz_log("light %u: type %d vector %.9g %.9g %.9g colour %.9g %.9g %.9g shadows %u\n", i, (int)l.type,
+               l.vector.x, l.vector.y, l.vector.z, l.color.x, l.color.y, l.color.z, l.cast_shadows);
         memcpy(buf + i * stride, &l, sizeof l);
     }
     fz_check_status(isocast_renderer_set_lights(r, null ? NULL : (const isocast_light *)(void *)buf, count, es),
@@ -176,6 +186,8 @@ static void op_set_isosurfaces(isocast_renderer *r, fz *f)
         s.value = fz_double(f);
         s.color = fz_vec3(f);
         s.opacity = fz_float(f);
+        fz_log("surface %u: value %.17g colour %.9g %.9g %.9g opacity %.9g\n", i, s.value, s.color.x, s.color.y,
+               s.color.z, s.opacity);
         memcpy(buf + i * stride, &s, sizeof s);
     }
     st = isocast_renderer_set_isosurfaces(r, (const isocast_isosurface *)(void *)buf, count, es);
@@ -193,6 +205,8 @@ static void op_set_clip_planes(isocast_renderer *r, fz *f)
     float planes[4 * 8];
     uint32_t count = fz_u8(f) % 9u, i;
     for (i = 0; i < 4 * count; i++) planes[i] = fz_float(f);
+    for (i = 0; i < count; i++)
+        fz_log("plane %u: %.9g %.9g %.9g %.9g\n", i, planes[4 * i], planes[4 * i + 1], planes[4 * i + 2], planes[4 * i + 3]);
     fz_check_status(isocast_renderer_set_clip_planes(r, count && (fz_u8(f) & 0x80) ? NULL : planes, count),
                     "set_clip_planes");
 }
@@ -201,6 +215,7 @@ static void op_set_orbit(isocast_renderer *r, fz *f)
 {
     float phi = fz_float(f), theta = fz_float(f), zoom = fz_float(f);
     isocast_status st = isocast_renderer_set_orbit(r, phi, theta, zoom);
+    fz_log("set_orbit(%.9g, %.9g, %.9g)\n", phi, theta, zoom);
     fz_check_status(st, "set_orbit");
     if (st == ISOCAST_OK) {
         isocast_vec3f eye, target, up;
@@ -292,6 +307,7 @@ static void op_frame(isocast_renderer *r, fz *f, int mode)
     if (mode) fz_check_status(isocast_renderer_set_int(r, ISOCAST_PARAM_RENDER_MODE, mode), "set RENDER_MODE");
     s.cancel_at = b & 0x80 ? 1 + (b & 7) : 0;
     st = isocast_renderer_render(r, (b & 0x40) ? NULL : on_frame, &s, &id);
+    fz_log("frame: mode %d, cancel at %d, callback %d\n", mode, s.cancel_at, !(b & 0x40));
     fz_check_status(st, "render");
     if (st != ISOCAST_OK) {
         if (id != 0) fz_fail("render failed but gave frame id %llu", (unsigned long long)id);
@@ -317,6 +333,47 @@ static void op_frame(isocast_renderer *r, fz *f, int mode)
     (void)width; (void)height;
 }
 
+/* The same settings in STANDARD mode with 2 threads, HYBRID with 2 and
+ * HYBRID with 1: every channel must come out bit for bit the same (the
+ * hybrid method returns the standard method's hits, for any thread count). */
+static void final_compare(isocast_renderer *r)
+{
+    static const int32_t modes[3] = {ISOCAST_MODE_STANDARD, ISOCAST_MODE_HYBRID, ISOCAST_MODE_HYBRID};
+    static const int32_t threads[3] = {2, 2, 1};
+    static uint8_t out[3][8][MAX_W * MAX_H * 12];
+    isocast_status st[3], ch[3][8];
+    int32_t w = 0, h = 0;
+    int m, c;
+    bound_frame(r);
+    for (m = 0; m < 3; m++) {
+        fz_check_status(isocast_renderer_set_int(r, ISOCAST_PARAM_RENDER_MODE, modes[m]), "set RENDER_MODE");
+        fz_check_status(isocast_renderer_set_int(r, ISOCAST_PARAM_NUM_THREADS, threads[m]), "set NUM_THREADS");
+        st[m] = isocast_renderer_render_sync(r, NULL, NULL);
+        fz_check_status(st[m], "render_sync (final)");
+        if (st[m] != st[0])
+            fz_fail("mode %d with %d threads: %s, mode %d with %d: %s", modes[0], threads[0],
+                    isocast_status_name(st[0]), modes[m], threads[m], isocast_status_name(st[m]));
+        if (st[m] != ISOCAST_OK) return;
+        for (c = ISOCAST_CHANNEL_COLOR; c <= ISOCAST_CHANNEL_HIT_MASK; c++) {
+            ch[m][c] = isocast_renderer_read_channel(r, (isocast_channel)c, out[m][c], sizeof out[m][c]);
+            fz_check_status(ch[m][c], "read_channel (final)");
+        }
+    }
+    isocast_renderer_get_int(r, ISOCAST_PARAM_IMAGE_WIDTH, &w);
+    isocast_renderer_get_int(r, ISOCAST_PARAM_IMAGE_HEIGHT, &h);
+    for (m = 1; m < 3; m++)
+        for (c = ISOCAST_CHANNEL_COLOR; c <= ISOCAST_CHANNEL_HIT_MASK; c++) {
+            size_t px = isocast_channel_pixel_size((isocast_channel)c), n = (size_t)w * h * px, i;
+            if (ch[m][c] != ch[0][c]) fz_fail("channel %d: read %s and %s", c, isocast_status_name(ch[0][c]),
+                                              isocast_status_name(ch[m][c]));
+            if (ch[m][c] != ISOCAST_OK) continue;
+            for (i = 0; i < n; i++)
+                if (out[m][c][i] != out[0][c][i])
+                    fz_fail("channel %d pixel (%zu,%zu): mode %d with %d threads differs from mode %d with %d",
+                            c, i / px % (size_t)w, i / px / (size_t)w, modes[m], threads[m], modes[0], threads[0]);
+        }
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
@@ -326,7 +383,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     int ops = 0;
     fz f;
     fz_init(&f, data, size);
-    st = isocast_renderer_create(&r, indices[fz_u8(&f) % 3u]);
+    {
+        uint8_t which = fz_u8(&f) % 3u;
+        fz_log("volume %d\n", which);
+        st = isocast_renderer_create(&r, indices[which]);
+    }
     fz_check_out(st, r, "renderer_create");
     if (st != ISOCAST_OK) return 0;
     isocast_renderer_set_int(r, ISOCAST_PARAM_IMAGE_WIDTH, 12);
@@ -348,8 +409,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         default: op_set_int(r, &f); break;
         }
     }
-    op_frame(r, &f, ISOCAST_MODE_STANDARD);
-    op_frame(r, &f, ISOCAST_MODE_HYBRID);
+    final_compare(r);
     isocast_renderer_release(r);
     return 0;
 }

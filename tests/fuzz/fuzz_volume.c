@@ -174,6 +174,11 @@ static void fuzz_generate(fz *f, uint8_t flags)
     if (fz_skip_known() && g.generator == ISOCAST_GEN_TURBULENCE && g.params[0] != 0.0 &&
         fabs(g.params[0]) < 1e-290)
         return;                            /* known: a denormal layer width */
+    if (fz_skip_known() && (g.generator == ISOCAST_GEN_MARSCHNER_LOBB || g.generator == ISOCAST_GEN_SPHERE ||
+                            g.generator == ISOCAST_GEN_TORUS))
+        for (a = 0; a < 2; a++)
+            if (fabs(g.params[a]) > 1e30 || (g.params[a] != 0.0 && fabs(g.params[a]) < 1e-30))
+                return;                    /* known: parameters without an upper bound */
     st = isocast_volume_generate(&v, (const isocast_generator_desc *)fz_versioned(&g, sizeof g, g.size, 0));
     fz_check_out(st, v, "volume_generate");
     if (st == ISOCAST_OK) {

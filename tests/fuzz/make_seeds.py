@@ -34,7 +34,7 @@ def _special_or_small(x):
         if isinstance(s, float) and s == x and str(s) == str(float(x)):
             return bytes([i])
     b = x * 8 + 150
-    if b == int(b) and 48 <= b < 0xf0:
+    if abs(x) < 1e6 and b == int(b) and 48 <= b < 0xf0:
         return bytes([int(b)])
     return None
 
@@ -115,6 +115,12 @@ def raw_seed(flags, dims, typ, endian, offset, spacing, origin, payload, extra=b
     b = u8(flags) + b''.join(f_dim(d) for d in dims) + u8(typ) + u8(endian) + u8(offset)
     b += b''.join(f_flt(x) for x in spacing) + b''.join(f_flt(x) for x in origin)
     return b + extra + payload
+
+
+def raw_seed_dims(flags, dimbytes, typ, payload):
+    """A raw seed whose dims are given as fz_dim bytes (0xe0..0xef: 65534 + (b & 3))."""
+    b = u8(flags) + dimbytes + u8(typ) + u8(0) + u8(0)
+    return b + b''.join(f_flt(x) for x in (1, 1, 1)) + b''.join(f_flt(x) for x in (0, 0, 0)) + payload
 
 
 def raw_seeds():
@@ -263,6 +269,26 @@ def crash_seeds():
     # a NaN origin is accepted by volume_create ...
     write('volume', 'create_origin_nan', create_seed(0x00, (2, 2, 2), 1, (1, 1, 1), (float('nan'), 0, 0),
                                                      bytes(range(8))), 'crashes')
+    # huge finite parameters: the marschner-lobb, sphere and torus samples overflow to Inf/NaN
+    write('volume', 'torus_huge_params_u8', gen_seed(0x30, 3, (10, 10, 10), 1, 0, (1e308, 1e308, 0, 0), 1),
+          'crashes')
+    write('volume', 'sphere_huge_param_f32', gen_seed(0x10, 2, (10, 10, 10), 4, 0, (1e306, 0, 0, 0), 1),
+          'crashes')
+    write('volume', 'ml_huge_alpha_f64', gen_seed(0x30, 1, (10, 10, 10), 5, 0, (6.0, 1e308, 0, 0), 1),
+          'crashes')
+    # a directory as the path: its "size" (SEEK_END) is huge, so the declared 65535x65535x32 u8
+    # volume (128 GiB) is allocated before the first read fails
+    write('raw', 'directory_huge_dims', raw_seed_dims(0x60, u8(0xe1) + u8(0xe1) + f_dim(32), 1, bytes(8)),
+          'crashes')
+    # the same through a detached NRRD header whose data file is a directory
+    write('nrrd', 'data_file_directory_huge_sizes',
+          b'NRRD0004\ntype: uchar\ndimension: 3\nsizes: 65535 65535 32\nencoding: raw\ndata file: .\n\n', 'crashes')
+    # a denormal orthographic height or field of view is accepted; the camera's half extent
+    # becomes 0 and hybrid Phase I casts NaN to int32_t (UBSan, src/lists.c project())
+    # (looking straight down the z axis, so that block bounds project to exactly 0: 0 / 0)
+    write('settings', 'ortho_height_denormal', u8(2) + orbit(0, 0, 2) + set_int(20, 2) + set_double(21, 5e-324),
+          'crashes')
+    write('settings', 'fovy_denormal', u8(2) + orbit(0, 0, 2) + set_double(19, 5e-324), 'crashes')
     # ... and an infinite one by load_raw
     write('raw', 'origin_inf', raw_seed(0x80, (2, 2, 2), 1, 0, 0, (1, 1, 1), (float('inf'), 0, 0),
                                         bytes(range(8))), 'crashes')
