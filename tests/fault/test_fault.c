@@ -49,6 +49,7 @@ typedef struct run_result {
     char     msg[256];      /* its message                                   */
     char     call[64];      /* which call failed                             */
     uint64_t sum;           /* FNV-1a of every output, when st is OK         */
+    uint64_t common;        /* ... of the outputs made with any thread count */
     int      created;       /* the volume was created                        */
     int      releases;      /* calls of the borrowed volume's release_fn     */
 } run_result;
@@ -301,6 +302,7 @@ static void run(const scenario *sc, uint32_t threads, run_result *res)
         note(res, ISOCAST_ERR_IO, "reading back the PNGs");
         goto out;
     }
+    res->common = res->sum;
     if (threads > 1) {      /* a smaller pool: the renderer replaces its threads */
         STEP(isocast_renderer_set_int(r, ISOCAST_PARAM_NUM_THREADS, 1));
         STEP(frame(r, ISOCAST_MODE_HYBRID, 24, 21, &res->sum));
@@ -322,7 +324,7 @@ out:
 /* Per site: did its failure end in an error, in a success, or both? */
 #define MAX_SITES 512
 static unsigned site_errors[MAX_SITES], site_survived[MAX_SITES];
-static uint64_t reference[NUM_SCENARIOS][2];
+static uint64_t reference[NUM_SCENARIOS][2], reference_common[NUM_SCENARIOS][2];
 
 static void check_run(const scenario *sc, uint32_t threads, uint64_t n, const run_result *res, uint64_t ref)
 {
@@ -372,8 +374,9 @@ static void inject_all(int which, uint32_t threads)
     total = fault_calls();
     assert_true(total > 10);
     reference[which][threads - 1] = res.sum;
-    /* The output does not depend on the thread count (2 threads render one frame more). */
-    if (threads == 1) assert_true(res.sum == reference[which][0]);
+    reference_common[which][threads - 1] = res.common;
+    /* The output does not depend on the thread count (the 1-thread run comes first). */
+    if (threads == 2) assert_true(reference_common[which][1] == reference_common[which][0]);
     /* 2 threads: the count varies a little from run to run; go a bit past it */
     for (n = 1; n <= total + (threads > 1 ? 8 : 1); n++) {
         fault_arm(n);
