@@ -10,7 +10,7 @@ isocast_soversion = '0'
 cc = meson.get_compiler('c')
 add_project_arguments(cc.get_supported_arguments(
   '-Wshadow', '-Wstrict-prototypes', '-Wmissing-prototypes',
-  '-D_POSIX_C_SOURCE=200809L'), language: 'c')
+  '-D_XOPEN_SOURCE=700'), language: 'c')   # POSIX.1-2008 with XSI (realpath)
 
 threads_dep = dependency('threads')
 png_dep     = dependency('libpng')
@@ -73,6 +73,9 @@ if get_option('examples')
 endif
 if get_option('bench')
   subdir('bench')
+endif
+if get_option('fuzz')
+  subdir('tests/fuzz')
 endif
 cmocka_dep = dependency('cmocka', required: get_option('tests'))
 if cmocka_dep.found()

@@ -1,7 +1,6 @@
 /* io_common.c - what every loader needs around its format: opening only
  * regular files, confining data files to the header's directory, checking
  * sizes against the file, and escaping file text for messages. */
-#define _XOPEN_SOURCE 700   /* realpath, before any system header */
 #include "io_internal.h"
 
 #include <errno.h>

@@ -16,10 +16,6 @@
  * can be clobbered.  Bytes go out through our own write function, so a
  * failed write reports errno's text (e.g. "No space left on device"), and
  * through our own allocator, so an allocation failure is OUT_OF_MEMORY.     */
-#if !defined(_XOPEN_SOURCE) || _XOPEN_SOURCE < 700
-#  undef _XOPEN_SOURCE
-#  define _XOPEN_SOURCE 700     /* realpath (POSIX.1-2008 with the XSI option) */
-#endif
 #include "isocast_internal.h"
 
 #include <errno.h>

@@ -2,7 +2,8 @@
 # tests (suffix _wb) link the static copy of the sources.
 test_env = ['CMOCKA_MESSAGE_OUTPUT=TAP']
 
-black_box = ['volume', 'io', 'formats', 'synth', 'render', 'hybrid', 'effects', 'layers', 'api', 'abi_layout']
+black_box = ['volume', 'io', 'formats', 'synth', 'render', 'hybrid', 'effects', 'layers', 'api', 'abi_layout',
+             'concurrency']
 white_box = ['index_wb', 'intersect_wb', 'png_wb', 'hardcases_wb', 'shadows_wb', 'lists_wb', 'io_wb', 'turbulence_wb', 'query_wb']
 # The loader tests share their file writers.
 io_tests = ['io', 'formats', 'io_wb']
@@ -158,3 +159,6 @@ if python3.found()
        env: rust_env, workdir: rust_dir,
        depends: rust_example_deps, suite: 'bindings', timeout: 300)
 endif
+
+# ---- Failure injection (suite 'fault'): every allocation failing in turn
+subdir('fault')

@@ -1,6 +1,6 @@
 // The `bundled` feature: compiles the C library from the repository's sources
 // with the cc crate into a static archive in OUT_DIR, the way meson builds it
-// (C99, _POSIX_C_SOURCE=200809L, -O3, NDEBUG, pthreads), and links libpng,
+// (C99, _XOPEN_SOURCE=700, -O3, NDEBUG, pthreads), and links libpng,
 // zlib, libm and pthreads from the system.
 //
 // Nothing of the sources is copied here: the version header is made in
@@ -46,7 +46,7 @@ pub fn build(major: u32, minor: u32) {
         .include(root.join("src"))
         .std("c99")
         .opt_level(3) // meson's release build; independent of the Rust profile
-        .define("_POSIX_C_SOURCE", "200809L")
+        .define("_XOPEN_SOURCE", "700")
         .define("ISOCAST_STATIC", None) // ISOCAST_API empty: linked statically
         .define("NDEBUG", None)
         .flag_if_supported("-fvisibility=hidden")
