@@ -52,6 +52,10 @@ isocast_status isocast__camera_setup(isocast__camera *cam, int projection, const
     cam->half_w = cam->half_h * aspect;
     cam->width = width;
     cam->height = height;
+    /* a field of view or ortho height so small that the image plane's
+     * extent underflows (5e-324) would divide by zero in the projection */
+    if (!(cam->half_h >= 1e-200 && cam->half_w >= 1e-200))
+        return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "the camera's field of view or ortho height is too small");
     return ISOCAST_OK;
 }
 

@@ -309,8 +309,12 @@ isocast_status isocast__settings_set_lights(isocast__settings *s, const isocast_
                              sizeof(isocast_light));
     memset(l, 0, sizeof l);
     for (i = 0; i < count; i++) {
-        const isocast_light *in = (const isocast_light *)element(lights, element_size, i);
-        double v[3] = {in->vector.x, in->vector.y, in->vector.z}, len = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        isocast_light copy;
+        const isocast_light *in = &copy;
+        double v[3], len;
+        memcpy(&copy, element(lights, element_size, i), sizeof copy);    /* any element size and alignment */
+        v[0] = in->vector.x; v[1] = in->vector.y; v[2] = in->vector.z;
+        len = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
         int a;
         if (in->type < ISOCAST_LIGHT_HEADLIGHT || in->type > ISOCAST_LIGHT_POINT)
             return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "light %u: unknown type %d", i, (int)in->type);
@@ -341,7 +345,9 @@ isocast_status isocast__settings_set_isosurfaces(isocast__settings *s, const iso
                              sizeof(isocast_isosurface));
     memset(sf, 0, sizeof sf);
     for (i = 0; i < count; i++) {
-        const isocast_isosurface *in = (const isocast_isosurface *)element(surfaces, element_size, i);
+        isocast_isosurface copy;
+        const isocast_isosurface *in = &copy;
+        memcpy(&copy, element(surfaces, element_size, i), sizeof copy);    /* any element size and alignment */
         if (!isfinite(in->value))
             return isocast__fail(ISOCAST_ERR_INVALID_ARGUMENT, "isosurface %u: value must be finite", i);
         if (!unit_color(in->color))

@@ -1701,6 +1701,44 @@ static void far_from_the_origin(void **state)
     free(far);
 }
 
+/* Found by fuzzing: a denormal field of view or ortho height (> 0, finite)
+ * makes the image plane's extent 0, which Phase I divided by; render now
+ * refuses it.  Scene arrays of any element size and alignment are read. */
+static void fuzzer_findings(void **state)
+{
+    scene s;
+    unsigned char buf[3 * sizeof(isocast_light) + 3];
+    isocast_light l;
+    isocast_frame_plan plan = ISOCAST_FRAME_PLAN_INIT;
+    uint64_t id;
+    int i;
+    (void)state;
+    scene_open(&s, 32, 32);
+    assert_ok(isocast_renderer_set_double(s.r, ISOCAST_PARAM_CAMERA_FOVY, 5e-324));
+    assert_int_equal(isocast_renderer_render(s.r, NULL, NULL, &id), ISOCAST_ERR_INVALID_ARGUMENT);
+    assert_true(strstr(isocast_last_error_message(), "too small") != NULL);
+    assert_ok(isocast_renderer_set_double(s.r, ISOCAST_PARAM_CAMERA_FOVY, 30.0));
+    assert_ok(isocast_renderer_set_int(s.r, ISOCAST_PARAM_CAMERA_PROJECTION, ISOCAST_PROJECTION_ORTHOGRAPHIC));
+    assert_ok(isocast_renderer_set_double(s.r, ISOCAST_PARAM_CAMERA_ORTHO_HEIGHT, 5e-324));
+    assert_int_equal(isocast_renderer_render(s.r, NULL, NULL, &id), ISOCAST_ERR_INVALID_ARGUMENT);
+    assert_ok(isocast_renderer_set_double(s.r, ISOCAST_PARAM_CAMERA_ORTHO_HEIGHT, 40.0));
+    assert_ok(isocast_renderer_render_sync(s.r, NULL, NULL));
+    /* two lights at an odd stride and an odd address: the second casts shadows */
+    memset(&l, 0, sizeof l);
+    l.type = ISOCAST_LIGHT_DIRECTIONAL;
+    l.vector.z = -1.0f;
+    l.color.x = l.color.y = l.color.z = 1.0f;
+    for (i = 0; i < 2; i++) {
+        l.cast_shadows = (uint32_t)i;
+        memcpy(buf + 1 + (size_t)i * (sizeof l + 1), &l, sizeof l);
+    }
+    assert_ok(isocast_renderer_set_lights(s.r, (const isocast_light *)(const void *)(buf + 1), 2, sizeof l + 1));
+    assert_ok(isocast_renderer_get_plan(s.r, &plan));
+    assert_int_equal(plan.num_lights, 2);
+    assert_int_equal(plan.num_shadow_lights, 1);
+    scene_close(&s);
+}
+
 /* A test run with a mode_cfg as its initial state, under its own name. */
 #define MODE_TEST(f, cfg) { #f "_" #cfg, f, NULL, NULL, &cfg }
 
@@ -1726,6 +1764,7 @@ int main(void)
         cmocka_unit_test(cancel_latency),
         cmocka_unit_test(param_info_matches_the_setters),
         cmocka_unit_test(far_from_the_origin),
+        cmocka_unit_test(fuzzer_findings),
         cmocka_unit_test(wait_timeouts),
         cmocka_unit_test(wait_ids),
         cmocka_unit_test(wait_old_cancelled_frame),

@@ -96,13 +96,6 @@ uint32_t fz_dim(fz *f)
     return fz_u32(f);
 }
 
-int fz_skip_known(void)
-{
-    static int skip = -1;
-    if (skip < 0) skip = getenv("ISOCAST_FUZZ_SKIP_KNOWN") != NULL;
-    return skip;
-}
-
 void *fz_versioned(const void *s, size_t real, size_t claimed, int dirty)
 {
     static union { long double ld; void *p; uint64_t u; unsigned char b[65536 + 256]; } buf;

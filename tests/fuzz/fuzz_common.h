@@ -38,11 +38,6 @@ void *fz_versioned(const void *s, size_t real, size_t claimed, int dirty);
 /* Prints to stderr when ISOCAST_FUZZ_VERBOSE is set (to follow an input). */
 void fz_log(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
-/* True when ISOCAST_FUZZ_SKIP_KNOWN is set: the harnesses then skip inputs
- * that reach defects already reported (listed in tests/fuzz/README.md), so
- * that a long run can look for new ones.  CI never sets it. */
-int fz_skip_known(void);
-
 /* ---- files ----------------------------------------------------------------- */
 /* A per-process scratch directory (removed at exit) and a file in it. */
 const char *fz_dir(void);

@@ -99,8 +99,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     fz f;
     if (contains(data, head, "dev/") || contains(data, head, "proc/") || contains(data, head, "sys/"))
         return -1;
-    if ((contains(data, head, "gz") || fz_skip_known()) && declared_samples(data, head) > MAX_GZIP_SAMPLES)
-        return -1;                         /* with SKIP_KNOWN: a data file that is a directory */
+    if (contains(data, head, "gz") && declared_samples(data, head) > MAX_GZIP_SAMPLES)
+        return -1;                         /* gzip data is allocated at its declared size first */
     path = fz_write(0, "h.nrrd", data, size);
     fz_write(1, "d", tail, rest);
     write_gzip(tail ? tail : data, rest);

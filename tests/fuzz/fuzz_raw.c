@@ -94,10 +94,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     default: path = NULL; break;
     }
     d.path = path;
-    if (fz_skip_known() && !isfinite(d.origin.x + d.origin.y + d.origin.z)) return -1;   /* known: origin */
-    if (fz_skip_known() && path == fz_dir() &&
-        (double)d.dims[0] * d.dims[1] * d.dims[2] * (double)isocast_scalar_size(d.type) > 1e9)
-        return -1;                         /* known: a directory passes the size check */
     dirty = d.size > sizeof d && (flags & 0x08);
     st = isocast_volume_load_raw(&v, (const isocast_raw_desc *)fz_versioned(&d, sizeof d, d.size, dirty));
     fz_check_out(st, v, "load_raw");

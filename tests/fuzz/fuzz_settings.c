@@ -104,9 +104,6 @@ static void op_set_double(isocast_renderer *r, fz *f, int as_float)
     isocast_param p = pick_param(f);
     double v = as_float ? (double)fz_float(f) : fz_double(f), back;
     isocast_status st;
-    if (fz_skip_known() && (p == ISOCAST_PARAM_CAMERA_FOVY || p == ISOCAST_PARAM_CAMERA_ORTHO_HEIGHT) &&
-        v > 0.0 && v < 1e-300)
-        return;                            /* known: a camera whose half extent is 0 */
     st = as_float ? isocast_renderer_set_float(r, p, (float)v) : isocast_renderer_set_double(r, p, v);
     fz_log("set_%s(%d, %.17g)\n", as_float ? "float" : "double", (int)p, v);
     fz_check_status(st, as_float ? "set_float" : "set_double");

@@ -94,7 +94,6 @@ static void fuzz_create(fz *f, uint8_t flags)
     dirty = (flags & 0x60) == 0x20 && (fz_u8(f) & 1);
     count = (uint64_t)(d.dims[0] ? d.dims[0] : 1) * (d.dims[1] ? d.dims[1] : 1) * (d.dims[2] ? d.dims[2] : 1);
     if (d.dims[0] <= 65535u && d.dims[1] <= 65535u && d.dims[2] <= 65535u && count > MAX_SAMPLES) return;
-    if (fz_skip_known() && !isfinite(d.origin.x + d.origin.y + d.origin.z)) return;   /* known: origin */
     /* the rest of the input is the data, in a buffer of exactly its size */
     copy = (uint8_t *)malloc(f->n ? f->n : 1);
     if (!copy) abort();
@@ -171,14 +170,6 @@ static void fuzz_generate(fz *f, uint8_t flags)
     if (flags & 0x02) g.reserved32 = fz_u32(f) | 1u;
     if (flags & 0x04) g.reserved[fz_u8(f) % 3] = fz_u64(f) | 1u;
     if (flags & 0x08) g.size = fz_u16(f);
-    if (fz_skip_known() && g.generator == ISOCAST_GEN_TURBULENCE && g.params[0] != 0.0 &&
-        fabs(g.params[0]) < 1e-290)
-        return;                            /* known: a denormal layer width */
-    if (fz_skip_known() && (g.generator == ISOCAST_GEN_MARSCHNER_LOBB || g.generator == ISOCAST_GEN_SPHERE ||
-                            g.generator == ISOCAST_GEN_TORUS))
-        for (a = 0; a < 2; a++)
-            if (fabs(g.params[a]) > 1e30 || (g.params[a] != 0.0 && fabs(g.params[a]) < 1e-30))
-                return;                    /* known: parameters without an upper bound */
     st = isocast_volume_generate(&v, (const isocast_generator_desc *)fz_versioned(&g, sizeof g, g.size, 0));
     fz_check_out(st, v, "volume_generate");
     if (st == ISOCAST_OK) {

@@ -258,40 +258,33 @@ def settings_seeds():
           + u8(9) + u8(6) + u8(0) + struct.pack('<H', 12) + u8(2) + set_int(6, 4) + frame())
 
 
-# ---- reproducers of known defects (tests/fuzz/crashes/, not replayed) --------
-def crash_seeds():
+# ---- reproducers of defects found and fixed (in the corpus: they stay fixed) --
+def fixed_defect_seeds():
     # turbulence with a denormal layer half-width: NaN samples, NaN -> uint8_t (UBSan)
-    write('volume', 'turbulence_denormal_u8', gen_seed(0x10, 5, (6, 5, 4), 0, 1, (4.4e-310, 0, 0, 0), 1),
-          'crashes')
+    write('volume', 'turbulence_denormal_u8', gen_seed(0x10, 5, (6, 5, 4), 0, 1, (4.4e-310, 0, 0, 0), 1))
     # ... and as f32: the volume comes back full of NaN
-    write('volume', 'turbulence_denormal_f32', gen_seed(0x10, 5, (6, 5, 4), 4, 1, (4.4e-310, 0, 0, 0), 1),
-          'crashes')
+    write('volume', 'turbulence_denormal_f32', gen_seed(0x10, 5, (6, 5, 4), 4, 1, (4.4e-310, 0, 0, 0), 1))
     # a NaN origin is accepted by volume_create ...
     write('volume', 'create_origin_nan', create_seed(0x00, (2, 2, 2), 1, (1, 1, 1), (float('nan'), 0, 0),
-                                                     bytes(range(8))), 'crashes')
+                                                     bytes(range(8))))
     # huge finite parameters: the marschner-lobb, sphere and torus samples overflow to Inf/NaN
-    write('volume', 'torus_huge_params_u8', gen_seed(0x30, 3, (10, 10, 10), 1, 0, (1e308, 1e308, 0, 0), 1),
-          'crashes')
-    write('volume', 'sphere_huge_param_f32', gen_seed(0x10, 2, (10, 10, 10), 4, 0, (1e306, 0, 0, 0), 1),
-          'crashes')
-    write('volume', 'ml_huge_alpha_f64', gen_seed(0x30, 1, (10, 10, 10), 5, 0, (6.0, 1e308, 0, 0), 1),
-          'crashes')
+    write('volume', 'torus_huge_params_u8', gen_seed(0x30, 3, (10, 10, 10), 1, 0, (1e308, 1e308, 0, 0), 1))
+    write('volume', 'sphere_huge_param_f32', gen_seed(0x10, 2, (10, 10, 10), 4, 0, (1e306, 0, 0, 0), 1))
+    write('volume', 'ml_huge_alpha_f64', gen_seed(0x30, 1, (10, 10, 10), 5, 0, (6.0, 1e308, 0, 0), 1))
     # a directory as the path: its "size" (SEEK_END) is huge, so the declared 65535x65535x32 u8
     # volume (128 GiB) is allocated before the first read fails
-    write('raw', 'directory_huge_dims', raw_seed_dims(0x60, u8(0xe1) + u8(0xe1) + f_dim(32), 1, bytes(8)),
-          'crashes')
+    write('raw', 'directory_huge_dims', raw_seed_dims(0x60, u8(0xe1) + u8(0xe1) + f_dim(32), 1, bytes(8)))
     # the same through a detached NRRD header whose data file is a directory
     write('nrrd', 'data_file_directory_huge_sizes',
-          b'NRRD0004\ntype: uchar\ndimension: 3\nsizes: 65535 65535 32\nencoding: raw\ndata file: .\n\n', 'crashes')
+          b'NRRD0004\ntype: uchar\ndimension: 3\nsizes: 65535 65535 32\nencoding: raw\ndata file: .\n\n')
     # a denormal orthographic height or field of view is accepted; the camera's half extent
     # becomes 0 and hybrid Phase I casts NaN to int32_t (UBSan, src/lists.c project())
     # (looking straight down the z axis, so that block bounds project to exactly 0: 0 / 0)
-    write('settings', 'ortho_height_denormal', u8(2) + orbit(0, 0, 2) + set_int(20, 2) + set_double(21, 5e-324),
-          'crashes')
-    write('settings', 'fovy_denormal', u8(2) + orbit(0, 0, 2) + set_double(19, 5e-324), 'crashes')
+    write('settings', 'ortho_height_denormal', u8(2) + orbit(0, 0, 2) + set_int(20, 2) + set_double(21, 5e-324))
+    write('settings', 'fovy_denormal', u8(2) + orbit(0, 0, 2) + set_double(19, 5e-324))
     # ... and an infinite one by load_raw
     write('raw', 'origin_inf', raw_seed(0x80, (2, 2, 2), 1, 0, 0, (1, 1, 1), (float('inf'), 0, 0),
-                                        bytes(range(8))), 'crashes')
+                                        bytes(range(8))))
 
 
 if __name__ == '__main__':
@@ -299,4 +292,4 @@ if __name__ == '__main__':
     raw_seeds()
     volume_seeds()
     settings_seeds()
-    crash_seeds()
+    fixed_defect_seeds()
