@@ -2,6 +2,11 @@
 # tests (suffix _wb) link the static copy of the sources.
 test_env = ['CMOCKA_MESSAGE_OUTPUT=TAP']
 
+# Every test is listed here whatever the machine has: one that needs a missing
+# tool still runs and reports SKIP (exit 77) with the reason, never vanishes.
+# CI installs everything and fails on any SKIP (.ci/run).
+skip_sh = find_program('sh')
+
 black_box = ['volume', 'io', 'formats', 'synth', 'render', 'hybrid', 'effects', 'layers', 'api', 'abi_layout',
              'concurrency']
 white_box = ['index_wb', 'intersect_wb', 'png_wb', 'hardcases_wb', 'shadows_wb', 'lists_wb', 'io_wb', 'turbulence_wb', 'query_wb']
@@ -9,23 +14,19 @@ white_box = ['index_wb', 'intersect_wb', 'png_wb', 'hardcases_wb', 'shadows_wb',
 io_tests = ['io', 'formats', 'io_wb']
 
 foreach name : black_box
-  if import('fs').exists('test_' + name + '.c')
-    exe = executable('test_' + name, 'test_' + name + '.c', 'testutil.c',
-                     name in io_tests ? ['iotest.c'] : [],
-                     dependencies: [isocast_dep, cmocka_dep, m_dep])
-    test(name, exe, suite: 'unit', timeout: 300, protocol: 'tap', env: test_env,
-         workdir: meson.current_build_dir())
-  endif
+  exe = executable('test_' + name, 'test_' + name + '.c', 'testutil.c',
+                   name in io_tests ? ['iotest.c'] : [],
+                   dependencies: [isocast_dep, cmocka_dep, m_dep])
+  test(name, exe, suite: 'unit', timeout: 300, protocol: 'tap', env: test_env,
+       workdir: meson.current_build_dir())
 endforeach
 
 foreach name : white_box
-  if import('fs').exists('test_' + name + '.c')
-    exe = executable('test_' + name, 'test_' + name + '.c', 'testutil.c',
-                     name in io_tests ? ['iotest.c'] : [],
-                     dependencies: [isocast_internal_dep, cmocka_dep, m_dep])
-    test(name, exe, suite: 'unit', timeout: 300, protocol: 'tap', env: test_env,
-         workdir: meson.current_build_dir())
-  endif
+  exe = executable('test_' + name, 'test_' + name + '.c', 'testutil.c',
+                   name in io_tests ? ['iotest.c'] : [],
+                   dependencies: [isocast_internal_dep, cmocka_dep, m_dep])
+  test(name, exe, suite: 'unit', timeout: 300, protocol: 'tap', env: test_env,
+       workdir: meson.current_build_dir())
 endforeach
 
 # A real NIfTI file, the MNI152 template that nilearn's wheel ships (see
@@ -44,6 +45,8 @@ if python3.found()
        args: [files('check_symbols.py'), meson.project_source_root(), libisocast.full_path(),
               nm_prog.found() ? nm_prog.full_path() : ''],
        depends: libisocast, suite: 'abi')
+else
+  test('exported-symbols', skip_sh, args: ['-c', 'echo "SKIP: python3 is missing"; exit 77'], suite: 'abi')
 endif
 
 # The public header as strict C99 and C++11.  The *-strict tests run the
@@ -58,6 +61,8 @@ header_incs = ['-I' + (meson.project_source_root() / 'include'),
 header_langs = [['c', 'header_c99.c', '-std=c99']]
 if add_languages('cpp', required: false, native: false)
   header_langs += [['cpp', 'header_cxx.cpp', '-std=c++11']]
+else
+  test('header-cxx', skip_sh, args: ['-c', 'echo "SKIP: no C++ compiler"; exit 77'], suite: 'abi')
 endif
 foreach hl : header_langs
   lang = hl[0]
@@ -82,8 +87,11 @@ endforeach
 
 # ---- Python bindings (suite 'bindings'): pytest against the library just built
 isocast_py = find_program('python3', required: false)
-if isocast_py.found() and run_command(isocast_py, '-c', 'import pytest',
-                                      check: false).returncode() == 0
+has_pytest = isocast_py.found() and run_command(isocast_py, '-c', 'import pytest', check: false).returncode() == 0
+if not has_pytest
+  test('python-bindings', skip_sh, args: ['-c', 'echo "SKIP: python3 with pytest is missing"; exit 77'],
+       suite: 'bindings')
+else
   test('python-bindings', isocast_py,
        args: ['-m', 'pytest', '-q', '-p', 'no:cacheprovider',
               meson.project_source_root() / 'bindings/python/tests'],
@@ -106,6 +114,8 @@ if isocast_py.found()
               meson.current_build_dir() / 'pip-install'],
        env: {'PYTHONDONTWRITEBYTECODE': '1'},
        suite: 'bindings', timeout: 300)
+else
+  test('python-pip-install', skip_sh, args: ['-c', 'echo "SKIP: python3 is missing"; exit 77'], suite: 'bindings')
 endif
 
 # ---- Python under AddressSanitizer (suite 'asan', sanitized builds with gcc only):
@@ -138,6 +148,8 @@ if isocast_cargo.found()
        args: ['test', '--offline', '--locked'],
        env: rust_env, workdir: rust_dir,
        depends: libisocast, suite: 'bindings', timeout: 300)
+else
+  test('rust-bindings', skip_sh, args: ['-c', 'echo "SKIP: cargo is missing"; exit 77'], suite: 'bindings')
 endif
 # examples/minimal.rs against examples/minimal.c, pixel for pixel: once linked
 # to this build's library, once with `bundled` (the C sources compiled by
@@ -158,6 +170,10 @@ if python3.found()
               '--bundled'],
        env: rust_env, workdir: rust_dir,
        depends: rust_example_deps, suite: 'bindings', timeout: 300)
+else
+  foreach t : ['rust-example', 'rust-bundled']
+    test(t, skip_sh, args: ['-c', 'echo "SKIP: python3 is missing"; exit 77'], suite: 'bindings')
+  endforeach
 endif
 
 # ---- Failure injection (suite 'fault'): every allocation failing in turn
