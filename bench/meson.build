@@ -100,3 +100,9 @@ isocast_bench_soak = executable('isocast-bench-soak', 'soak_bench.c',
 test('bench-soak-smoke', isocast_bench_soak, suite: 'bench', timeout: 120,
   args: ['--frames', '300', '--cycles', '20', '--size', '24', '--image', '32', '--threads', '2',
          '--sample-every', '50', '--warmup', '30', '--max-slope-kb', '1024'])
+
+# isocast-bench-oracle: the physical-limit row of the peers benchmark (handed
+# each pixel's hit cell, it only solves and shades it).  White box, like the
+# accuracy benchmark.  Its smoke run is the peers driver's (bench/peers).
+isocast_bench_oracle = executable('isocast-bench-oracle', 'oracle_bench.c',
+  dependencies: [isocast_internal_dep, m_dep, threads_dep])

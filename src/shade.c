@@ -6,11 +6,10 @@
 
 #include <string.h>
 
-/* The interpolant at an index-space point, clamped to the domain; 0 if its cell is empty. */
-static int value_at(const isocast_index *x, const double p[3], double *out)
+/* The cell that holds index-space point p (clamped to the domain) and p's
+ * local coordinates in it. */
+static void locate(const isocast_index *x, const double p[3], uint32_t cell[3], double l[3])
 {
-    double c[8], l[3];
-    uint32_t cell[3];
     int a;
     for (a = 0; a < 3; a++) {
         double q = p[a], f;
@@ -20,24 +19,56 @@ static int value_at(const isocast_index *x, const double p[3], double *out)
         cell[a] = (uint32_t)f;
         l[a] = q - f;
     }
-    isocast__load_cell(x->samples, cell[0], cell[1], cell[2], c);
-    *out = isocast__trilerp(c, l[0], l[1], l[2]);
+}
+
+/* The corners of the cells a difference stencil reads, each loaded once: the
+ * hit cell and, per axis, the neighbour the +-h point falls in.  Up to 4
+ * loads instead of 6 for the central stencil; the values are the same
+ * doubles, so the normals are bit for bit those of 6 separate evaluations. */
+typedef struct stencil_cells {
+    uint32_t cell[4][3];
+    double   c[4][8];
+    int      n;
+} stencil_cells;
+
+static const double *stencil_corners(const isocast_index *x, stencil_cells *sc, const uint32_t cell[3])
+{
+    int i;
+    for (i = 0; i < sc->n; i++)
+        if (sc->cell[i][0] == cell[0] && sc->cell[i][1] == cell[1] && sc->cell[i][2] == cell[2]) return sc->c[i];
+    if (sc->n == 4) i = 3;        /* cannot happen for a one-axis stencil; stay correct anyway */
+    else sc->n++;
+    memcpy(sc->cell[i], cell, sizeof sc->cell[i]);
+    isocast__load_cell(x->samples, cell[0], cell[1], cell[2], sc->c[i]);
+    return sc->c[i];
+}
+
+/* The interpolant at an index-space point, clamped to the domain; 0 if it is
+ * not finite. */
+static int value_at(const isocast_index *x, stencil_cells *sc, const double p[3], double *out)
+{
+    double l[3];
+    uint32_t cell[3];
+    locate(x, p, cell, l);
+    *out = isocast__trilerp(stencil_corners(x, sc, cell), l[0], l[1], l[2]);
     return isfinite(*out);
 }
 
 /* Finite differences of the interpolant with step h; forward if fwd. */
 static int differences(const isocast_index *x, const double p[3], double h, int fwd, double grad[3])
 {
+    stencil_cells sc;
     double f0 = 0.0;
     int a;
-    if (fwd && !value_at(x, p, &f0)) return 0;
+    sc.n = 0;
+    if (fwd && !value_at(x, &sc, p, &f0)) return 0;
     for (a = 0; a < 3; a++) {
         double q[3] = {p[0], p[1], p[2]}, fp, fm;
         q[a] = p[a] + h;
-        if (!value_at(x, q, &fp)) return 0;
+        if (!value_at(x, &sc, q, &fp)) return 0;
         if (fwd) { grad[a] = (fp - f0) / h; continue; }
         q[a] = p[a] - h;
-        if (!value_at(x, q, &fm)) return 0;
+        if (!value_at(x, &sc, q, &fm)) return 0;
         grad[a] = (fp - fm) / (2.0 * h);
     }
     return 1;
