@@ -20,7 +20,8 @@ static const uint64_t leaf_bits4[8] = {
 };
 
 /* The candidate cells of block id (1 if any).  B = 4: bits x + 4y + 16z in
- * m[0]; B = 8: word z holds bits x + 8y. */
+ * m[0]; B = 8: word z holds bits x + 8y.  An 8^3 block of a compact index
+ * (nodes_per_block 8: its 4^3 children only) culls per child.              */
 static int mask_block(const isocast__trace_ctx *ctx, uint64_t id, uint64_t m[8], int multi)
 {
     const isocast_index *x = ctx->index;
@@ -39,6 +40,14 @@ static int mask_block(const isocast__trace_ctx *ctx, uint64_t id, uint64_t m[8],
     memset(m, 0, 8 * sizeof *m);
     for (q = 0; q < 8; q++) {
         if (!HITS(nib[q])) continue;
+        if (x->nodes_per_block == 8) {
+            /* the compact index keeps no 2^3 leaves: every cell of the 4^3 child is a candidate */
+            uint32_t xb = 4u * (q & 1u), yb = 4u * ((q >> 1) & 1u), zb = 4u * ((uint32_t)q >> 2);
+            uint64_t p = 0x0f0f0f0full << (xb + 8u * yb);
+            m[zb] |= p; m[zb + 1] |= p; m[zb + 2] |= p; m[zb + 3] |= p;
+            any |= p;
+            continue;
+        }
         for (l = 0; l < 8; l++) {
             uint32_t xb = 4u * (q & 1u) + 2u * (l & 1u), yb = 4u * ((q >> 1) & 1u) + 2u * ((l >> 1) & 1u);
             uint32_t zb = 4u * ((uint32_t)q >> 2) + 2u * ((uint32_t)l >> 2);
@@ -61,6 +70,11 @@ static int mask_sub(const isocast__trace_ctx *ctx, uint64_t id, int oct, uint64_
     isocast__range br = x->block_range[id];
     isocast__iso_nibbles in = isocast__iso_to_nibbles(br, ctx->isos.codes[0]);
     int l;
+    if (x->nodes_per_block == 8) {   /* compact: the child's own range, no leaves below it */
+        nib = x->block_nibbles + id * 8 + oct;
+        m[0] = HITS(nib[0]) ? ~0ull : 0;
+        return m[0] != 0;
+    }
     m[0] = 0;
     for (l = 0; l < 8; l++)
         if (HITS(nib[l])) m[0] |= leaf_bits4[l];

@@ -1529,19 +1529,33 @@ static void cancel_latency(void **state)
     scene_open(&s, 512, 512);              /* 4096 tiles of 8^2 */
     for (m = 0; m < 4; m++)
         for (threads = 1; threads <= 2; threads++) {
-            latency l = {0, 0, 0};
-            uint64_t id = 0;
-            int32_t got;
-            apply_mode(s.r, modes[m]);
-            assert_ok(isocast_renderer_set_int(s.r, ISOCAST_PARAM_NUM_THREADS, threads));
-            assert_ok(isocast_renderer_get_int(s.r, ISOCAST_PARAM_SCHEDULE, &got));
-            assert_int_equal(got, modes[m]->schedule);
-            assert_ok(isocast_renderer_render(s.r, latency_fn, &l, &id));
-            assert_int_equal(isocast_renderer_wait(s.r, id, -1), ISOCAST_ERR_CANCELLED);
-            assert_true(l.cancelled);
-            if (l.at_done - l.at_cancel > (uint32_t)threads)
-                fail_msg("mode %d schedule %d, %d threads: %u tiles finished after the cancel at %u",
-                         modes[m]->mode, modes[m]->schedule, threads, l.at_done - l.at_cancel, l.at_cancel);
+            /* With one thread the bound is exact.  With more, the others go on
+             * while the callback runs, so a preemption of the reporting thread
+             * inside it (a busy machine) can let them finish more tiles before
+             * the flag is raised: the best of 5 frames must meet the bound (an
+             * unresponsive schedule misses it in every frame by hundreds). */
+            uint32_t best = UINT32_MAX;
+            int attempt;
+            for (attempt = 0; attempt < (threads == 1 ? 1 : 5) && best > (uint32_t)threads; attempt++) {
+                latency l = {0, 0, 0};
+                uint64_t id = 0;
+                int32_t got;
+                apply_mode(s.r, modes[m]);
+                assert_ok(isocast_renderer_set_int(s.r, ISOCAST_PARAM_NUM_THREADS, threads));
+                assert_ok(isocast_renderer_get_int(s.r, ISOCAST_PARAM_SCHEDULE, &got));
+                assert_int_equal(got, modes[m]->schedule);
+                assert_ok(isocast_renderer_get_int(s.r, ISOCAST_PARAM_NUM_THREADS, &got));
+                assert_int_equal(got, threads);
+                assert_ok(isocast_renderer_render(s.r, latency_fn, &l, &id));
+                assert_int_equal(isocast_renderer_wait(s.r, id, -1), ISOCAST_ERR_CANCELLED);
+                assert_true(l.cancelled);
+                if (l.at_done - l.at_cancel < best) best = l.at_done - l.at_cancel;
+            }
+            print_message("# cancel latency: mode %d schedule %d, %d threads: %u tiles finished after the cancel\n",
+                          modes[m]->mode, modes[m]->schedule, threads, best);
+            if (best > (uint32_t)threads)
+                fail_msg("mode %d schedule %d, %d threads: %u tiles finished after the cancel (best of 5)",
+                         modes[m]->mode, modes[m]->schedule, threads, best);
         }
     scene_close(&s);
 }
