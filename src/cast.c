@@ -23,9 +23,14 @@ static void decode_list(const isocast_index *x, const isocast__entry *entries, u
         uint32_t b[3], lo[3], hi[3];
         int a;
         out[i].sub = isocast__entry_sub(entries[i]);
-        isocast__entry_block(entries[i], b);
-        isocast__entry_box(x, b, out[i].sub - 1, lo, hi);
-        out[i].id = isocast__block_id(x, b[0], b[1], b[2]);
+        if (out[i].sub == ISOCAST__SUB_NODE) {
+            out[i].id = isocast__entry_node(entries[i]);
+            isocast__node_box(x, (uint32_t)out[i].id, lo, hi);
+        } else {
+            isocast__entry_block(entries[i], b);
+            isocast__entry_box(x, b, out[i].sub - 1, lo, hi);
+            out[i].id = isocast__block_id(x, b[0], b[1], b[2]);
+        }
         for (a = 0; a < 3; a++) {
             out[i].org[a] = lo[a];
             out[i].lo[a] = (double)lo[a];
@@ -44,7 +49,8 @@ static int cast_list(const isocast__trace_ctx *ctx, const isocast__ray *ray, con
         double ta, tb;
         if (!isocast__ray_box_d(ray, e->lo, e->hi, &ta, &tb)) continue;
         if (e->sub == 0 ? isocast__trace_block(ctx, ray, e->id, e->org, ta, tb, hit)
-                        : isocast__trace_sub(ctx, ray, e->id, e->sub - 1, e->org, ta, tb, hit))
+            : e->sub == ISOCAST__SUB_NODE ? isocast__trace_node(ctx, ray, (uint32_t)e->id, ta, tb, hit)
+                                          : isocast__trace_sub(ctx, ray, e->id, e->sub - 1, e->org, ta, tb, hit))
             return 1;
         t_last = tb;
     }

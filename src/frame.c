@@ -71,11 +71,13 @@ static void phase1_job(void *p, uint32_t thread)
     uint32_t row0 = (uint32_t)((uint64_t)ph * thread / threads), row1 = (uint32_t)((uint64_t)ph * (thread + 1) / threads);
     isocast__phase1 p1;
     double t0 = isocast__now_ms();
-    isocast__phase1_setup(&p1, f->index, &f->plan.cam, &f->plan.trace, &f->lists, f->plan.half_blocks);
+    isocast__phase1_setup(&p1, f->index, &f->plan.cam, &f->plan.trace, &f->lists, f->plan.half_blocks,
+                          f->plan.small_nodes);
     p1.cancel = f->cancel;
     isocast__phase1_run(&p1, row0, row1);
     slot->nodes_visited = p1.nodes_visited;
     slot->blocks_projected = p1.blocks_projected;
+    slot->nodes_listed = p1.nodes_listed;
     slot->phase1_ms = isocast__now_ms() - t0;
 }
 
@@ -169,6 +171,7 @@ static void collect_stats(isocast__frame *f, uint32_t threads)
         fs->misses += t->count.misses;
         fs->bono_nodes_visited += t->nodes_visited;
         fs->blocks_projected += t->blocks_projected;
+        fs->nodes_listed += t->nodes_listed;
         fs->miss_after_partial += t->hybrid.miss_after_partial;
         fs->miss_after_full += t->hybrid.miss_after_full;
         fs->resumed += t->hybrid.resumed;

@@ -523,6 +523,11 @@ static inline int isocast__ray_box_d(const isocast__ray *ray, const double lo[3]
  * or a 2^3 leaf (B = 4). */
 int isocast__trace_sub(const isocast__trace_ctx *ctx, const isocast__ray *ray, uint64_t id, int oct,
                        const uint32_t origin[3], double t0, double t1, isocast__hit *hit);
+/* BONO node ni's subtree over [t0, t1] (its slab interval): a listed node. */
+int isocast__trace_node(const isocast__trace_ctx *ctx, const isocast__ray *ray, uint32_t ni, double t0, double t1,
+                        isocast__hit *hit);
+/* Box of BONO node ni in cells, clipped to the cells. */
+void isocast__node_box(const isocast_index *x, uint32_t ni, uint32_t lo[3], uint32_t hi[3]);
 /* The standard traversal restricted to [t_start, ray->t1]: how a full list resumes. */
 int isocast__trace_from(const isocast__trace_ctx *ctx, const isocast__ray *ray, double t_start, isocast__hit *hit);
 /* Box of block b (grid coordinates), or of its half-size child oct (oct < 0:
@@ -534,12 +539,18 @@ void isocast__entry_box(const isocast_index *x, const uint32_t b[3], int oct, ui
  * One list of at most k entries per packet of P x P pixels, front to back.  An
  * entry packs the block's grid coordinates (20 bits each; a volume has at most
  * 16384 blocks per axis) and sub: 0 for the whole block, 1 + oct for its
- * half-size child oct (the adaptive block size).  Coordinates rather than a
- * linear id spare Phase II three divisions per entry.                        */
+ * half-size child oct (the adaptive block size in close views), or
+ * ISOCAST__SUB_NODE for a whole BONO node whose index sits where the
+ * coordinates would (the adaptive size in far views, where blocks are smaller
+ * than a packet).  Coordinates rather than a linear id spare Phase II three
+ * divisions per entry.                                                       */
 typedef uint64_t isocast__entry;
+#define ISOCAST__SUB_NODE 15
 #define ISOCAST__ENTRY(b, sub) ((uint64_t)(sub) | (uint64_t)(b)[0] << 4 | (uint64_t)(b)[1] << 24 | \
                                 (uint64_t)(b)[2] << 44)
+#define ISOCAST__ENTRY_NODE(ni) ((uint64_t)ISOCAST__SUB_NODE | (uint64_t)(ni) << 4)
 static inline int isocast__entry_sub(isocast__entry e) { return (int)(e & 15u); }
+static inline uint32_t isocast__entry_node(isocast__entry e) { return (uint32_t)(e >> 4); }
 static inline void isocast__entry_block(isocast__entry e, uint32_t b[3])
 {
     b[0] = (uint32_t)(e >> 4) & 0xfffffu;
@@ -562,10 +573,11 @@ typedef struct isocast__phase1 {
     isocast__lists        *lists;
     uint32_t row0, row1;          /* this thread's packet rows [row0, row1) */
     int      half_blocks;         /* adaptive: list the half-size children */
+    int      small_nodes;         /* adaptive: list a node whose projection fits in 2x2 packets */
     /* camera in index space: image coordinates are affine in the box corners */
     double   F[3], R[3], U[3], f0, r0, u0;
     double   eye_idx[3];
-    uint64_t nodes_visited, blocks_projected;
+    uint64_t nodes_visited, blocks_projected, nodes_listed;
     const int *cancel;            /* atomic flag, checked every 1024 nodes (may be NULL) */
     int      stopped;
 } isocast__phase1;
@@ -574,7 +586,8 @@ isocast_status isocast__lists_reserve(isocast__lists *l, uint32_t width, uint32_
 void isocast__lists_free(isocast__lists *l);
 /* Clears the lists of rows [row0, row1) and builds them. */
 void isocast__phase1_setup(isocast__phase1 *p, const isocast_index *x, const isocast__camera *cam,
-                           const isocast__trace_ctx *isos, isocast__lists *lists, int half_blocks);
+                           const isocast__trace_ctx *isos, isocast__lists *lists, int half_blocks,
+                           int small_nodes);
 void isocast__phase1_run(isocast__phase1 *p, uint32_t row0, uint32_t row1);
 /* Pixels per projected block edge at the volume centre: drives the adaptive size. */
 double isocast__block_pixels(const isocast_index *x, const isocast__camera *cam);

@@ -17,7 +17,14 @@
  *    exactly after that block in the front-to-back order.
  *  - Adaptive block size: when a block edge spans more than a threshold of
  *    pixels (close views), the block's half-size octree children are listed
- *    instead of the block (see isocast__block_pixels and the renderer).     */
+ *    instead of the block (see isocast__block_pixels and the renderer).  The
+ *    other way, a BONO node (not the root) whose projection fits in 2x2
+ *    packets is listed as one entry instead of its blocks: in far views of
+ *    big volumes, where blocks are smaller than a pixel, listing blocks made
+ *    Phase I's work grow with the volume and let k entries reach only a
+ *    short way along the rays.  Phase II traverses a listed node with the
+ *    standard traversal over its slab interval, which is the interval the
+ *    standard traversal gives it, so the hits stay the same.               */
 #include "isocast_internal.h"
 
 #include <stdlib.h>
@@ -56,7 +63,8 @@ void isocast__lists_free(isocast__lists *l)
 }
 
 void isocast__phase1_setup(isocast__phase1 *p, const isocast_index *x, const isocast__camera *cam,
-                           const isocast__trace_ctx *isos, isocast__lists *lists, int half_blocks)
+                           const isocast__trace_ctx *isos, isocast__lists *lists, int half_blocks,
+                           int small_nodes)
 {
     const isocast_volume *v = x->volume;
     double rel[3];
@@ -67,6 +75,7 @@ void isocast__phase1_setup(isocast__phase1 *p, const isocast_index *x, const iso
     p->isos = &isos->isos;
     p->lists = lists;
     p->half_blocks = half_blocks;
+    p->small_nodes = small_nodes;
     /* world = origin + idx * spacing, so each image coordinate is affine in idx */
     for (a = 0; a < 3; a++) {
         rel[a] = v->origin[a] - cam->eye[a];
@@ -239,13 +248,18 @@ static void visit_node(isocast__phase1 *p, uint32_t ni)
         return;
     }
     isocast__bono_split(nd, x->block, has, plane);
-    for (a = 0; a < 3; a++) {
-        uint64_t l = (uint64_t)nd->org[a] * x->block, h = l + ((uint64_t)x->block << nd->l2[a]);
-        lo[a] = (uint32_t)(l < x->cells[a] ? l : x->cells[a]);
-        hi[a] = (uint32_t)(h < x->cells[a] ? h : x->cells[a]);
+    isocast__node_box(x, ni, lo, hi);
+    for (a = 0; a < 3; a++)
         if (has[a]) split |= 1 << a;
-    }
     if (!project(p, lo, hi, &r) || !any_open(p->lists, &r)) return;
+    if (p->small_nodes && ni != 0 && (r.x1 - r.x0) <= 1 && (r.y1 - r.y0) <= 1) {
+        /* Smaller than 2x2 packets: one entry for the whole node, which Phase
+         * II traverses per ray, instead of one per block (far views of big
+         * volumes, where blocks are smaller than a pixel). */
+        append(p->lists, &r, ISOCAST__ENTRY_NODE(ni));
+        p->nodes_listed++;
+        return;
+    }
     first = near_octant(p, has, plane);
     for (i = 0; i < 8; i++) {
         int oct = i ^ first;

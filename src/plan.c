@@ -166,5 +166,7 @@ isocast_status isocast__plan_frame(isocast__plan *p, const isocast__settings *s,
      * steps by 30-40% and non-intersecting rays by 20-25% already in the Far
      * view, where a 4^3 block spans about 11 pixels. */
     p->half_blocks = s->mode == ISOCAST_MODE_HYBRID && s->adaptive && isocast__block_pixels(x, &p->cam) > 4.0;
+    /* ... and the other way: nodes smaller than 2x2 packets are listed whole (lists.c). */
+    p->small_nodes = s->mode == ISOCAST_MODE_HYBRID && s->adaptive;
     return ISOCAST_OK;
 }

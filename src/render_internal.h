@@ -129,6 +129,7 @@ typedef struct isocast__plan {
     uint32_t         tile, tiles_x, tiles_y, tiles_total;
     uint32_t         packet, k, curve;
     int              half_blocks;  /* adaptive: list half-size blocks */
+    int              small_nodes;  /* adaptive: list nodes that fit in 2x2 packets */
     double           layer_gap;    /* world distance that separates two layers */
 } isocast__plan;
 
@@ -144,14 +145,15 @@ isocast_status isocast__plan_frame(isocast__plan *p, const isocast__settings *s,
 typedef struct isocast__listed {
     double   lo[3], hi[3];      /* its box in cells (integers), for the slab test */
     uint32_t org[3];            /* its origin in cells */
-    uint64_t id;                /* the block */
-    int      sub;               /* 0: the whole block, 1 + oct: its half-size child */
+    uint64_t id;                /* the block (or the node) */
+    int      sub;               /* 0: the whole block, 1 + oct: its half-size child,
+                                   ISOCAST__SUB_NODE: the BONO node id */
 } isocast__listed;
 
 typedef struct isocast__slot {
     isocast__counters count;
     isocast__hybrid_counters hybrid;
-    uint64_t tasks, nodes_visited, blocks_projected;
+    uint64_t tasks, nodes_visited, blocks_projected, nodes_listed;
     double   phase1_ms, phase2_ms;
     char     pad[64];               /* keep the slots of two threads off one cache line */
 } isocast__slot;

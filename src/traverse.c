@@ -82,6 +82,12 @@ int isocast__trace_from(const isocast__trace_ctx *ctx, const isocast__ray *ray, 
                          : isocast__trace_from_single(ctx, ray, t_start, hit);
 }
 
+int isocast__trace_node(const isocast__trace_ctx *ctx, const isocast__ray *ray, uint32_t ni, double t0, double t1,
+                        isocast__hit *hit)
+{
+    return ctx->isos.n > 1 ? trace_node_multi(ctx, ray, ni, t0, t1, hit) : trace_node_single(ctx, ray, ni, t0, t1, hit);
+}
+
 /* Class at the ray's start t0 (outside if its cell is empty), as ref_inside
  * for the first isovalue and ref_mask for all: the cell solver's own
  * evaluation at the segment start (isovalue subtracted first, in the
@@ -224,6 +230,17 @@ void isocast__entry_box(const isocast_index *x, const uint32_t b[3], int oct, ui
     for (a = 0; a < 3; a++) {
         lo[a] = c[a] < x->cells[a] ? c[a] : x->cells[a];
         hi[a] = c[a] + size < x->cells[a] ? c[a] + size : x->cells[a];
+    }
+}
+
+void isocast__node_box(const isocast_index *x, uint32_t ni, uint32_t lo[3], uint32_t hi[3])
+{
+    const isocast__bono_node *nd = &x->nodes[ni];
+    int a;
+    for (a = 0; a < 3; a++) {
+        uint64_t l = (uint64_t)nd->org[a] * x->block, h = l + ((uint64_t)x->block << nd->l2[a]);
+        lo[a] = (uint32_t)(l < x->cells[a] ? l : x->cells[a]);
+        hi[a] = (uint32_t)(h < x->cells[a] ? h : x->cells[a]);
     }
 }
 

@@ -104,7 +104,7 @@ ABI_STATIC(offsetof(isocast_index_info, index_bytes) == 48);
 ABI_STATIC(offsetof(isocast_index_info, sample_bytes) == 56);
 ABI_STATIC(offsetof(isocast_index_info, build_ms) == 64);
 
-ABI_STATIC(sizeof(isocast_frame_stats) == 184);
+ABI_STATIC(sizeof(isocast_frame_stats) == 192);
 ABI_STATIC(offsetof(isocast_frame_stats, frame_id) == 8);
 ABI_STATIC(offsetof(isocast_frame_stats, width) == 16);
 ABI_STATIC(offsetof(isocast_frame_stats, height) == 20);
@@ -117,6 +117,7 @@ ABI_STATIC(offsetof(isocast_frame_stats, time_phase1_ms) == 136);
 ABI_STATIC(offsetof(isocast_frame_stats, time_total_ms) == 160);
 ABI_STATIC(offsetof(isocast_frame_stats, evaluations) == 168);
 ABI_STATIC(offsetof(isocast_frame_stats, hybrid_k) == 176);
+ABI_STATIC(offsetof(isocast_frame_stats, nodes_listed) == 184);
 
 ABI_STATIC(sizeof(isocast_query_desc) == 64);
 ABI_STATIC(offsetof(isocast_query_desc, flags) == 28);
@@ -202,7 +203,7 @@ static const pin pins[] = {
     OF(isocast_index_info, index_bytes, 48), OF(isocast_index_info, sample_bytes, 56),
     OF(isocast_index_info, build_ms, 64),
 
-    SZ(isocast_frame_stats, 184),
+    SZ(isocast_frame_stats, 192),
     OF(isocast_frame_stats, size, 0), OF(isocast_frame_stats, frame_id, 8),
     OF(isocast_frame_stats, width, 16), OF(isocast_frame_stats, height, 20),
     OF(isocast_frame_stats, num_threads, 24), OF(isocast_frame_stats, render_mode, 28),
@@ -215,7 +216,7 @@ static const pin pins[] = {
     OF(isocast_frame_stats, resumed, 128), OF(isocast_frame_stats, time_phase1_ms, 136),
     OF(isocast_frame_stats, time_schedule_ms, 144), OF(isocast_frame_stats, time_phase2_ms, 152),
     OF(isocast_frame_stats, time_total_ms, 160), OF(isocast_frame_stats, evaluations, 168),
-    OF(isocast_frame_stats, hybrid_k, 176),
+    OF(isocast_frame_stats, hybrid_k, 176), OF(isocast_frame_stats, nodes_listed, 184),
 
     SZ(isocast_thread_stats, 72),
     OF(isocast_thread_stats, size, 0), OF(isocast_thread_stats, rays_cast, 8),

@@ -117,6 +117,9 @@ static isocast_renderer *renderer_for(isocast_index *x, int32_t mode, int w, int
     return r;
 }
 
+/* Nodes listed whole by the hybrid frames of compare_volume (adaptive on). */
+static uint64_t nodes_listed_total;
+
 /* Compares the modes for one volume over the paper's six angles (Far and
  * Close), orthographic views, cameras inside the volume and on block
  * planes, at w x h pixels, cycling through k and the packet sizes with the
@@ -172,6 +175,8 @@ static uint64_t compare_volume(isocast_volume *v, uint32_t block, int full_sweep
             assert_ok(isocast_renderer_set_int(hyb_r, ISOCAST_PARAM_HYBRID_ADAPTIVE, adaptive));
             render(hyb_r, b, &hs);
             assert_int_equal(hs.render_mode, ISOCAST_MODE_HYBRID);
+            if (!adaptive) assert_int_equal(hs.nodes_listed, 0);
+            nodes_listed_total += hs.nodes_listed;
             snprintf(what, sizeof what, "dims %ux%ux%u block %u view %d (phi %g theta %g zoom %g ortho %d inside %d) "
                      "%dx%d k %d packet %d adaptive %d", vi.dims[0], vi.dims[1], vi.dims[2], block, i, views[i].phi,
                      views[i].theta, views[i].zoom, views[i].ortho, views[i].inside, w, h, k, pk, adaptive);
@@ -260,6 +265,24 @@ static void placement_and_odd_sizes_match(void **state)
         isocast_volume_release(p);
         isocast_volume_release(v);
     }
+}
+
+/* Far views of a volume whose blocks project smaller than a packet: Phase I
+ * lists whole BONO nodes (adaptive), and the hits stay the standard mode's. */
+static void listed_nodes_match(void **state)
+{
+    static const isocast_generator gens[] = {ISOCAST_GEN_TURBULENCE, ISOCAST_GEN_MARSCHNER_LOBB};
+    size_t g;
+    uint32_t block;
+    (void)state;
+    for (g = 0; g < 2; g++)
+        for (block = 4; block <= 8; block += 4) {
+            isocast_volume *v = generate(gens[g], 160, 144, 128);
+            nodes_listed_total = 0;
+            assert_true(compare_volume(v, block, 0, 40, 30) > 0);
+            assert_true(nodes_listed_total > 0);
+            isocast_volume_release(v);
+        }
 }
 
 /* Every k x packet x adaptive combination on one field, both block sizes. */
@@ -352,6 +375,7 @@ int main(void)
         cmocka_unit_test(every_generator_matches),
         cmocka_unit_test(placement_and_odd_sizes_match),
         cmocka_unit_test(full_sweep_matches),
+        cmocka_unit_test(listed_nodes_match),
         cmocka_unit_test(statistics_are_consistent),
         cmocka_unit_test(thread_count_does_not_change_the_image),
     };

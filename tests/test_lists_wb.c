@@ -1,7 +1,7 @@
 /* test_lists_wb.c - Phase I is conservative: every block (or, with the
  * adaptive size, every half-size child) that a pixel's ray enters and whose
- * range may hold the isovalue is in its packet's list, unless that list is
- * full.  The reference is a brute force over every block of the index, with
+ * range may hold the isovalue is in its packet's list, or inside a BONO node
+ * listed whole (the adaptive size in far views), unless that list is full.  The reference is a brute force over every block of the index, with
  * the slab test of each box, independent of the BONO walk and of the box
  * projection under test (white box). */
 #include "testutil.h"
@@ -19,9 +19,27 @@ static int listed(const isocast__lists *l, size_t pk, isocast__entry e)
     return 0;
 }
 
+/* 1 if a node listed whole in packet pk holds the box [lo, hi). */
+static int in_listed_node(const isocast_index *x, const isocast__lists *l, size_t pk, const uint32_t lo[3],
+                          const uint32_t hi[3])
+{
+    uint32_t i, n = l->count[pk], nlo[3], nhi[3];
+    for (i = 0; i < n; i++) {
+        isocast__entry e = l->entries[pk * l->k + i];
+        if (isocast__entry_sub(e) != ISOCAST__SUB_NODE) continue;
+        isocast__node_box(x, isocast__entry_node(e), nlo, nhi);
+        if (nlo[0] <= lo[0] && nlo[1] <= lo[1] && nlo[2] <= lo[2] && hi[0] <= nhi[0] && hi[1] <= nhi[1] &&
+            hi[2] <= nhi[2])
+            return 1;
+    }
+    return 0;
+}
+
+static uint64_t nodes_seen;   /* node entries in the lists checked */
+
 /* Checks every pixel of cam against the lists; returns the entries checked. */
 static uint64_t check_lists(const isocast_index *x, const isocast__camera *cam, double iso, uint32_t packet,
-                            uint32_t k, int half, const char *what)
+                            uint32_t k, int half, int nodes, const char *what)
 {
     isocast__lists lists;
     isocast__phase1 p1;
@@ -33,8 +51,10 @@ static uint64_t check_lists(const isocast_index *x, const isocast__camera *cam, 
     memset(&count, 0, sizeof count);
     isocast__trace_ctx_init(&ctx, x, iso, &count);
     assert_ok(isocast__lists_reserve(&lists, cam->width, cam->height, packet, k));
-    isocast__phase1_setup(&p1, x, cam, &ctx, &lists, half);
+    isocast__phase1_setup(&p1, x, cam, &ctx, &lists, half, nodes);
     isocast__phase1_run(&p1, 0, lists.ph);
+    if (!nodes) assert_int_equal(p1.nodes_listed, 0);
+    nodes_seen += p1.nodes_listed;
     for (py = 0; py < cam->height; py++)
         for (px = 0; px < cam->width; px++) {
             size_t pk = (size_t)(py / packet) * lists.pw + px / packet;
@@ -53,6 +73,7 @@ static uint64_t check_lists(const isocast_index *x, const isocast__camera *cam, 
                 if (!isocast__range_hits(x->block_range[id], ctx.isos.codes[0])) continue;
                 isocast__entry_box(x, b, -1, lo, hi);
                 if (!isocast__ray_box(&ray, lo, hi, &ta, &tb)) continue;
+                if (in_listed_node(x, &lists, pk, lo, hi)) { checked++; continue; }
                 if (!half) {
                     if (!listed(&lists, pk, ISOCAST__ENTRY(b, 0)))
                         fail_msg("%s: pixel (%u,%u) enters block (%u,%u,%u) at t %g..%g; its list of %u lacks it",
@@ -114,18 +135,20 @@ static void phase1_is_conservative(void **state)
                 assert_ok(isocast__camera_setup(&cam, ortho ? ISOCAST_PROJECTION_ORTHOGRAPHIC
                                                             : ISOCAST_PROJECTION_PERSPECTIVE,
                                                 eye, target, up, fovy, 60.0, 61, 43));
-                for (half = 0; half <= 1; half++) {
-                    uint32_t k = ks[combo % 3], packet = packets[(combo / 3) % 3];
-                    snprintf(what, sizeof what, "generator %d block %u view %zu half %d k %u packet %u",
-                             (int)gens[g], block, v, half, k, packet);
-                    checked += check_lists(x, &cam, x->volume->suggested_iso, packet, k, half, what);
+                for (half = 0; half <= 3; half++) {
+                    uint32_t k = ks[combo % 3], packet = packets[(combo / 3 + half) % 3];
+                    snprintf(what, sizeof what, "generator %d block %u view %zu half %d nodes %d k %u packet %u",
+                             (int)gens[g], block, v, half & 1, half >> 1, k, packet);
+                    checked += check_lists(x, &cam, x->volume->suggested_iso, packet, k, half & 1, half >> 1, what);
                 }
             }
             isocast_index_release(x);
             isocast_volume_release(vol);
         }
-    print_message("%llu listed entries checked\n", (unsigned long long)checked);
+    print_message("%llu listed entries checked, %llu whole nodes listed\n", (unsigned long long)checked,
+                  (unsigned long long)nodes_seen);
     assert_true(checked > 10000);
+    assert_true(nodes_seen > 0);
 }
 
 /* The packet lists are bounded before anything is allocated: a 16384^2 image

@@ -301,7 +301,8 @@ static const stat_field frame_fields[] = {
     FS_U64(rays_cast), FS_U64(traversal_steps), FS_U64(cells_tested), FS_U64(hits), FS_U64(misses),
     FS_U64(bono_nodes_visited), FS_U64(blocks_projected), FS_U64(lists_empty), FS_U64(lists_partial),
     FS_U64(lists_full), FS_U64(miss_after_partial), FS_U64(miss_after_full), FS_U64(resumed),
-    FS_MS(time_phase1_ms), FS_MS(time_schedule_ms), FS_MS(time_phase2_ms), FS_MS(time_total_ms), FS_U64(evaluations)};
+    FS_MS(time_phase1_ms), FS_MS(time_schedule_ms), FS_MS(time_phase2_ms), FS_MS(time_total_ms), FS_U64(evaluations),
+    FS_U32(hybrid_k), FS_U64(nodes_listed)};
 #define TS_U64(f) {#f, offsetof(isocast_thread_stats, f), 'u'}
 #define TS_MS(f)  {#f, offsetof(isocast_thread_stats, f), 'd'}
 static const stat_field thread_fields[] = {

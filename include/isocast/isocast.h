@@ -748,6 +748,9 @@ typedef struct isocast_frame_stats {
                                     image is exact for any k); 0 in standard
                                     mode.  Since 0.2.                        */
     uint32_t reserved32;
+    uint64_t nodes_listed;       /* Phase I: BONO nodes listed whole instead
+                                    of their blocks (HYBRID_ADAPTIVE, nodes
+                                    smaller than 2x2 packets).  Since 0.2.   */
 } isocast_frame_stats;
 
 typedef struct isocast_thread_stats {

@@ -175,7 +175,8 @@ class FrameStats(_Versioned):
                 ("miss_after_full", c_uint64), ("resumed", c_uint64),
                 ("time_phase1_ms", c_double), ("time_schedule_ms", c_double),
                 ("time_phase2_ms", c_double), ("time_total_ms", c_double),
-                ("evaluations", c_uint64), ("hybrid_k", c_uint32), ("reserved32", c_uint32)]
+                ("evaluations", c_uint64), ("hybrid_k", c_uint32), ("reserved32", c_uint32),
+                ("nodes_listed", c_uint64)]
 
 
 class ThreadStats(_Versioned):

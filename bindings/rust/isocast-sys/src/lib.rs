@@ -420,6 +420,7 @@ pub struct isocast_frame_stats {
     pub evaluations: u64,
     pub hybrid_k: u32,
     pub reserved32: u32,
+    pub nodes_listed: u64,
 }
 
 /// Set `size` to `size_of::<isocast_thread_stats>()` (`ISOCAST_THREAD_STATS_INIT`).

@@ -42,6 +42,8 @@ pub struct FrameStats {
     pub evaluations: u64,
     /// The list bound the frame used (HYBRID_K, or less for huge lists); 0 in standard mode.
     pub hybrid_k: u32,
+    /// Phase I: BONO nodes listed whole instead of their blocks (adaptive, far views).
+    pub nodes_listed: u64,
 }
 
 /// One thread's share of the last finished frame (`isocast_thread_stats`).

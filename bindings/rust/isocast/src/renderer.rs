@@ -302,6 +302,7 @@ impl Renderer {
             time_total_ms: s.time_total_ms,
             evaluations: s.evaluations,
             hybrid_k: s.hybrid_k,
+            nodes_listed: s.nodes_listed,
         })
     }
 
