@@ -902,24 +902,34 @@ static void report_dataset(const dataset *ds, const ds_result *dr, const options
 
 static void report_summary(const dataset *ds, const ds_result *dr, int nds)
 {
-    int k, lv;
-    static const int lv_conf[3] = {1, 4, 6};   /* fast, balanced, exact in float */
+    /* fast, balanced, exact: in double (the default since 0.2), then in float */
+    static const int lv_conf[2][3] = {{8, 11, 13}, {1, 4, 6}};
+    static const char *title[2] = {"in double (the default precision)", "in float"};
+    int k, lv, pr;
     char b[8][32];
-    out("\n## Summary: the three levels in float (the default precision)\n\n");
-    out("| dataset | level | ms/frame median (min) | vs exact | evals/ray | miss %% | false %% | >0.1 %% | median \\|dt\\| |"
-        " p99 | grazing miss %% | grazing p99 |\n");
-    out("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-    for (k = 0; k < nds; k++)
-        for (lv = 0; lv < 3; lv++) {
-            const result *r = &dr[k].r[lv_conf[lv]];
-            const result *ex = &dr[k].r[6];
-            out("| %s | %s | %.1f (%.1f) | %.2fx | %.2f | %s | %s | %s | %s | %s | %s | %s |\n", ds[k].name,
-                configs[lv_conf[lv]].level, r->ms_med, r->ms_min, ex->ms_med > 0 ? r->ms_med / ex->ms_med : NAN,
-                r->evals_per_ray,
-                fmt_pct(b[0], 32, r->miss_pct), fmt_pct(b[1], 32, r->false_pct), fmt_pct(b[2], 32, r->off_pct),
-                fmt_g(b[3], 32, r->dt_med), fmt_g(b[4], 32, r->dt_p99), fmt_pct(b[5], 32, r->g_miss_pct),
-                fmt_g(b[6], 32, r->g_p99));
-        }
+    for (pr = 0; pr < 2; pr++) {
+        out("\n## Summary: the three levels %s\n\n", title[pr]);
+        out("| dataset | level | ms/frame median (min) | vs exact | evals/ray | miss %% | false %% | >0.1 %% | median \\|dt\\| |"
+            " p99 | grazing miss %% | grazing p99 |\n");
+        out("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+        for (k = 0; k < nds; k++)
+            for (lv = 0; lv < 3; lv++) {
+                int c = lv_conf[pr][lv];
+                const result *r = &dr[k].r[c];
+                const result *ex = &dr[k].r[lv_conf[pr][2]];
+                if (c == REF_CONF) {       /* the reference itself: its errors are 0 by construction */
+                    out("| %s | %s | %.1f (%.1f) | 1.00x | %.2f | reference | | | | | | |\n", ds[k].name,
+                        configs[c].level, r->ms_med, r->ms_min, r->evals_per_ray);
+                    continue;
+                }
+                out("| %s | %s | %.1f (%.1f) | %.2fx | %.2f | %s | %s | %s | %s | %s | %s | %s |\n", ds[k].name,
+                    configs[c].level, r->ms_med, r->ms_min, ex->ms_med > 0 ? r->ms_med / ex->ms_med : NAN,
+                    r->evals_per_ray,
+                    fmt_pct(b[0], 32, r->miss_pct), fmt_pct(b[1], 32, r->false_pct), fmt_pct(b[2], 32, r->off_pct),
+                    fmt_g(b[3], 32, r->dt_med), fmt_g(b[4], 32, r->dt_p99), fmt_pct(b[5], 32, r->g_miss_pct),
+                    fmt_g(b[6], 32, r->g_p99));
+            }
+    }
 }
 
 static void write_json(const char *path, const options *o, const dataset *ds, const ds_result *dr, int nds,

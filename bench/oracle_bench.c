@@ -19,7 +19,10 @@
  *       --spacing X,Y,Z --origin X,Y,Z --iso V --width W --height H
  *       --threads T --eye X,Y,Z --target X,Y,Z --up X,Y,Z --fovy DEG
  *       --cells FILE --frames N [--depth-out FILE]
- * prints {"label", "wall_ms", "cpu_ms", "hits", "ns_per_hit_cpu"} as JSON. */
+ * prints {"label", "wall_ms", "cpu_ms", "hits", "handed", "ns_per_hit_cpu",
+ * "solve_cases", "solve_ns"} as JSON: solve_ns gives, per accuracy level and
+ * precision, the CPU ns and interpolant evaluations of one cell solve over
+ * the handed cells (the solve alone, one thread). */
 #include "../src/render_internal.h"
 
 #include <errno.h>
@@ -203,6 +206,86 @@ static void *worker(void *arg)
     return NULL;
 }
 
+/* ---- the solve alone, per accuracy level and precision ----------------------------
+ * Every handed cell's corners, segment and start class are gathered once;
+ * then each solver configuration solves all of them, timed on one thread
+ * (the median of 5 passes).  This is the "ns per cell solve" of
+ * docs/accuracy.md: the part of a hit that the accuracy level changes.      */
+typedef struct solve_case { double g[8], a[3], e[3]; int ref; } solve_case;
+
+static size_t gather_cases(const oracle *or, solve_case **out)
+{
+    uint32_t w = or->cam.width, h = or->cam.height, x, y;
+    size_t n = 0, cap = 0;
+    solve_case *cs = NULL;
+    isocast__counters count;
+    isocast__trace_ctx ctx = or->ctx;
+    memset(&count, 0, sizeof count);
+    ctx.count = &count;
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            size_t i = (size_t)y * w + x;
+            double org[3], dir[3];
+            isocast__ray ray;
+            isocast__hit hit;
+            if (or->cells[i] == 0xFFFFFFFFu) continue;
+            isocast__camera_ray(&or->cam, (double)x, (double)y, org, dir);
+            if (!isocast__ray_setup(&ctx, org, dir, 0.0, INFINITY, &ray) || !solve_cell(or, &ctx, &ray, or->cells[i], &hit))
+                continue;
+            if (n == cap) {
+                solve_case *grown;
+                cap = cap ? 2 * cap : 4096;
+                grown = realloc(cs, cap * sizeof *cs);
+                if (!grown) die("out of memory");
+                cs = grown;
+            }
+            memcpy(cs[n].g, hit.g, sizeof hit.g);
+            memcpy(cs[n].a, hit.a, sizeof hit.a);
+            memcpy(cs[n].e, hit.e, sizeof hit.e);
+            cs[n].ref = hit.ref;
+            n++;
+        }
+    *out = cs;
+    return n;
+}
+
+static double now_ms(clockid_t clock);
+static int cmp_double(const void *a, const void *b);
+
+/* Prints "solve_ns": {level_precision: ns per solve, ...} and the mean evaluations. */
+static void print_solve_costs(const oracle *or)
+{
+    static const char *levels[] = {"fast", "balanced", "exact"}, *precs[] = {"float", "double"};
+    solve_case *cs = NULL;
+    size_t n = gather_cases(or, &cs), i;
+    int l, q, pass;
+    printf("\"solve_cases\": %zu, \"solve_ns\": {", n);
+    for (l = 0; l < 3; l++)
+        for (q = 0; q < 2; q++) {
+            isocast__solver sv;
+            double t[5], sink = 0.0;
+            uint64_t evals = 0;
+            isocast__solver_for_level(&sv, ISOCAST_ACCURACY_FAST + l);
+            sv.precision = q ? ISOCAST_PRECISION_DOUBLE : ISOCAST_PRECISION_FLOAT;
+            for (pass = 0; pass < 5; pass++) {
+                double t0 = now_ms(CLOCK_THREAD_CPUTIME_ID);
+                evals = 0;
+                for (i = 0; i < n; i++) {
+                    isocast__cell_hit ch;
+                    ch.evals = 0;
+                    if (isocast__intersect_cell(cs[i].g, cs[i].a, cs[i].e, cs[i].ref, &sv, &ch)) sink += ch.s;
+                    evals += ch.evals;
+                }
+                t[pass] = now_ms(CLOCK_THREAD_CPUTIME_ID) - t0;
+            }
+            qsort(t, 5, sizeof t[0], cmp_double);
+            printf("%s\"%s_%s\": {\"ns\": %.2f, \"evals\": %.3f, \"checksum\": %.6g}", l || q ? ", " : "",
+                   levels[l], precs[q], n ? t[2] * 1e6 / (double)n : 0.0, n ? (double)evals / (double)n : 0.0, sink);
+        }
+    printf("}, ");
+    free(cs);
+}
+
 static double now_ms(clockid_t clock)
 {
     struct timespec ts;
@@ -309,6 +392,7 @@ int main(int argc, char **argv)
     printf("{\"label\": \"oracle: the handed cell solved (balanced, float), central normal, diffuse\", ");
     print_list("wall_ms", wall, o.frames);
     print_list("cpu_ms", cpu, o.frames);
+    print_solve_costs(&or);
     printf("\"hits\": %llu, \"handed\": %llu, \"ns_per_hit_cpu\": %.2f}\n", (unsigned long long)hits,
            (unsigned long long)handed,
            hits ? sorted[o.frames / 2] * 1e6 / (double)hits : 0.0);

@@ -264,7 +264,9 @@ void isocast__settings_init(isocast__settings *s, const isocast_index *x)
     s->ortho_height = 1.0;
     s->normal_method = ISOCAST_NORMAL_CENTRAL;
     (void)isocast__settings_set_int(s, ISOCAST_PARAM_ACCURACY, ISOCAST_ACCURACY_BALANCED);
-    s->precision = ISOCAST_PRECISION_FLOAT;
+    /* double: on x86-64 scalar code it solves in fewer instructions than float
+     * (no conversions or range checks; docs/accuracy.md) and to ~1e-14 voxel */
+    s->precision = ISOCAST_PRECISION_DOUBLE;
     s->clip_cap = 1;
     s->shininess = 32.0;
     s->ao_radius = 8.0 * v->spacing[0];

@@ -555,7 +555,7 @@ static const option_def option_table[] = {
     {"accuracy", 0, "LEVEL", opt_accuracy, accuracy_names, "intersection accuracy level (default balanced)"},
     {"method", 0, "NAME", opt_method, method_names, "intersection method (experts; after --accuracy)"},
     {"steps", 0, "N", opt_steps, NULL, "refinement steps of --method (0: to a few ulps)"},
-    {"precision", 0, "NAME", opt_precision, precision_names, "cell solve precision (default float)"},
+    {"precision", 0, "NAME", opt_precision, precision_names, "cell solve precision (default double)"},
     {NULL, 0, NULL, NULL, NULL, "Scene (each effect is off unless given)"},
     {"iso", 0, "V[:COLOUR[:OPACITY]]", opt_iso, NULL,
      "an isosurface; repeat for several (at most 8, drawn together; default: the volume's suggested "

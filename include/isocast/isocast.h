@@ -499,7 +499,7 @@ typedef enum isocast_param {
     ISOCAST_PARAM_AMBIENT           = 43, /* float, 0..1, default 0.1              */
     ISOCAST_PARAM_ACCURACY          = 44, /* int, isocast_accuracy: sets METHOD and
                                              STEPS; default BALANCED               */
-    ISOCAST_PARAM_PRECISION         = 47, /* int, isocast_precision, default FLOAT  */
+    ISOCAST_PARAM_PRECISION         = 47, /* int, isocast_precision, default DOUBLE */
 
     /* Effects: each is off unless set (see isocast_renderer_get_plan).       */
     ISOCAST_PARAM_SPECULAR          = 48, /* float, Blinn-Phong strength, 0 = off   */
@@ -571,7 +571,8 @@ typedef enum isocast_accuracy {
 } isocast_accuracy;
 
 /* The solve runs in float after the isovalue is subtracted from the corners
- * in double (FLOAT, the default), or entirely in double (DOUBLE).            */
+ * in double (FLOAT), or entirely in double (DOUBLE, the default since 0.2;
+ * FLOAT was the default of 0.1).                                             */
 typedef enum isocast_precision {
     ISOCAST_PRECISION_FLOAT  = 1,
     ISOCAST_PRECISION_DOUBLE = 2
