@@ -73,3 +73,6 @@ isocast_bench_base = executable('isocast-bench-base', 'base_bench.c',
   dependencies: [isocast_dep, threads_dep, m_dep])
 test('bench-base-smoke', isocast_bench_base, suite: 'bench', timeout: 60,
   args: ['--size', '24', '--image', '48', '--frames', '1'])
+
+# isocast against the mesh route (VTK flying edges + Embree 3): bench/peers/.
+subdir('peers')
