@@ -519,7 +519,7 @@ def measure_row(ctx, vol, view, iso_r, mesh_ok):
     row = {"dataset": vol.name, "view": view, "dims": vol.dims, "iso": vol.iso,
            "camera": {k: cam[k] for k in ("eye", "target", "up", "fovy")},
            "image": [args.image, args.image], "threads": args.threads,
-           "rays_per_frame": args.image * args.image}
+           "rays_per_frame": args.image * args.image, "loadavg_at_start": list(os.getloadavg())}
     emb = None
     if mesh_ok:
         pos, nrm, tri, fe_wall, fe_cpu = extract(ctx["vtk"], np, vol, vol.iso, args.threads)
@@ -562,9 +562,15 @@ def measure_row(ctx, vol, view, iso_r, mesh_ok):
             color_emb = emb.color(np, os.path.join(ctx["tmp"], "color.rgba"), args.image)
             save_images(args.images, "%s-%s" % (vol.name, view), color_iso, color_emb)
         emb.close()
-        row["agreement"] = compare(np, depth_iso, depth_emb, min(vol.spacing))
+        row["agreement"] = agree = compare(np, depth_iso, depth_emb, min(vol.spacing))
         if row["embree"]["hits"] == 0:
             raise Failure("%s/%s: the mesh route hit nothing" % (vol.name, view))
+        # Two renderings of one surface differ at silhouettes and in thin
+        # features only; more means another camera or other samples.
+        if (agree["hit_miss"] > max(16, 0.05 * row["balanced"]["hits"]) or
+                agree["depth_over_half_voxel"] > max(16, 0.2 * row["balanced"]["hits"])):
+            raise Failure("%s/%s: the routes disagree (%r): the comparison would be void" %
+                          (vol.name, view, agree))
         for m in ("wall_ms", "cpu_ms"):
             row["ratio_" + m] = row["balanced"][m]["median"] / row["embree"][m]["median"]
     if ctx["args"].oracle:
@@ -711,7 +717,8 @@ def run(args):
            "started": now_iso(), "smoke": args.smoke, "machine": machine(ctx, args),
            "settings": {"size": args.size, "image": args.image, "threads": args.threads,
                         "frames": args.frames, "change_repeat": args.change_repeat, "views": args.views,
-                        "datasets": args.datasets, "embree_quality": args.quality, "seed": args.seed},
+                        "datasets": args.datasets, "embree_quality": args.quality, "seed": args.seed,
+                        "quiet_load": args.quiet_load},
            "quiet_checks": quiet_log, "quiet": quiet, "loadavg_before": list(os.getloadavg()),
            "mesh_route": "skipped: " + missing if missing else "ran",
            "oracle": args.oracle or ORACLE_SKIPPED, "datasets": {}, "rows": [], "changes": []}

@@ -45,13 +45,21 @@ def _machine(res):
 
 def _load(res):
     checks = res.get("quiet_checks", [])
-    seen = "; ".join("%s %s%s" % (c["time"], " ".join("%.2f" % x for x in c["loadavg"]),
-                                  " (busy: %s)" % ", ".join(c["busy"]) if c["busy"] else "")
-                     for c in checks)
-    return ("- load average (1/5/15 min) before: %s, after: %s; quiet checks: %s%s" % (
-        " ".join("%.2f" % x for x in res["loadavg_before"]),
-        " ".join("%.2f" % x for x in res["loadavg_after"]), seen or "none",
-        "" if res.get("quiet", True) else " (**the machine never got quiet**)"))
+
+    def one(c):
+        return "%s %s%s" % (c["time"], " ".join("%.2f" % x for x in c["loadavg"]),
+                            " (busy: %s)" % ", ".join(c["busy"][:4]) if c["busy"] else "")
+    if len(checks) > 4:                                # the first two and the last two
+        seen = "%d checks: %s; ...; %s" % (len(checks), "; ".join(one(c) for c in checks[:2]),
+                                           "; ".join(one(c) for c in checks[-2:]))
+    else:
+        seen = "; ".join(one(c) for c in checks)
+    return ("- load average (1/5/15 min) before: %s, after: %s; quiet checks (1-minute load below "
+            "%s wanted): %s%s" % (
+                " ".join("%.2f" % x for x in res["loadavg_before"]),
+                " ".join("%.2f" % x for x in res["loadavg_after"]),
+                res["settings"].get("quiet_load"), seen or "none",
+                "" if res.get("quiet", True) else " (**the machine never got quiet**)"))
 
 
 def _method(res):
