@@ -44,7 +44,7 @@ DATASETS = {
     "phantom":    {"gen": "phantom", "iso": 500.0, "iso2": 1500.0,
                    "what": "ISOCAST_GEN_HEAD_PHANTOM, u16 (skin 500, bone 1500)"},
     "turbulence": {"gen": "turbulence", "iso": 127.5, "iso2": 100.0, "scale": 2,
-                   "what": "ISOCAST_GEN_TURBULENCE, u8 (twice the edge of the others)"},
+                   "what": "ISOCAST_GEN_TURBULENCE, u8"},
 }
 VIEWS = {"far": (60.0, 30.0, 1.0), "close": (60.0, 30.0, 4.0)}
 
@@ -89,6 +89,8 @@ def parse_args(argv):
     p.add_argument("--quiet-load", type=float,
                    help="wait until the 1-minute load average is below this (default: 0.5 "
                         "for a full run, no wait for smoke)")
+    p.add_argument("--quiet-busy", type=float, default=5.0,
+                   help="... and other processes below this per cent of the CPUs over 5 s (default 5)")
     p.add_argument("--quiet-tries", type=int, default=6, help="load checks before giving up (default 6)")
     p.add_argument("--quiet-sleep", type=float, default=60.0, help="seconds between load checks")
     p.add_argument("--seed", type=int, default=0, help="phantom and turbulence seed (default 0)")
@@ -223,18 +225,77 @@ def busy_processes():
     return busy
 
 
+class CpuMeter(object):
+    """The CPU time other processes used over an interval: the whole machine's busy time
+    (/proc/stat) minus this process's and its children's (/proc/PID/stat).  None where
+    /proc is missing."""
+    TICK = os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 100
+
+    @staticmethod
+    def _machine():
+        with open("/proc/stat") as f:
+            v = [int(x) for x in f.readline().split()[1:9]]
+        busy = v[0] + v[1] + v[2] + v[5] + v[6] + v[7]           # user nice system irq softirq steal
+        return busy, busy + v[3] + v[4]                          # + idle iowait
+
+    @classmethod
+    def _process(cls, pid, children):
+        with open("/proc/%s/stat" % pid) as f:
+            v = f.read().rsplit(")", 1)[1].split()
+        ticks = int(v[11]) + int(v[12]) + (int(v[13]) + int(v[14]) if children else 0)
+        return ticks
+
+    def __init__(self, pids=()):
+        """pids: children alive now whose CPU time is ours too (a child that exits and
+        is waited for counts through our children's time)."""
+        self.pids = list(pids)
+        self.start = self._now()
+
+    def _now(self):
+        try:
+            busy, total = self._machine()
+            ours = self._process("self", True)
+            for pid in self.pids:
+                try:
+                    ours += self._process(pid, False)
+                except OSError:                                # exited
+                    pass
+            return busy, total, ours
+        except (OSError, ValueError, IndexError):
+            return None
+
+    def others_pct(self):
+        """Other processes' share of all CPUs since the start, in per cent."""
+        end = self._now()
+        if not self.start or not end or end[1] <= self.start[1]:
+            return None
+        busy = (end[0] - self.start[0]) - (end[2] - self.start[2])
+        return max(0.0, 100.0 * busy / (end[1] - self.start[1]))
+
+
 def wait_until_quiet(args):
-    """Waits (up to --quiet-tries checks) for a quiet machine; returns what it saw."""
+    """Waits (up to --quiet-tries checks) until the 1-minute load average is below
+    --quiet-load and other processes used under --quiet-busy per cent of the CPUs over 5 s;
+    returns what it saw."""
     seen = []
+    if args.quiet_load is None:                        # smoke: no wait, only a record
+        return [{"time": now_iso(), "loadavg": [round(x, 2) for x in os.getloadavg()],
+                 "busy": busy_processes(), "others_cpu_pct": None}], True
     for attempt in range(max(1, args.quiet_tries)):
+        meter = CpuMeter()
+        time.sleep(5.0)
+        others = meter.others_pct()
         load = os.getloadavg()
         busy = busy_processes()
-        seen.append({"time": now_iso(), "loadavg": [round(x, 2) for x in load], "busy": busy})
-        if args.quiet_load is None or load[0] < args.quiet_load:
+        seen.append({"time": now_iso(), "loadavg": [round(x, 2) for x in load], "busy": busy,
+                     "others_cpu_pct": None if others is None else round(others, 1)})
+        if load[0] < args.quiet_load and (others is None or others < args.quiet_busy):
             return seen, True
-        log("load average %.2f %.2f %.2f (busy: %s); waiting %.0f s (%d/%d)" %
-            (load[0], load[1], load[2], ", ".join(busy) or "none", args.quiet_sleep,
-             attempt + 1, args.quiet_tries))
+        log("load average %.2f %.2f %.2f, other processes %s%% of the CPUs (busy: %s); "
+            "waiting %.0f s (%d/%d)" % (load[0], load[1], load[2],
+                                        "?" if others is None else "%.0f" % others,
+                                        ", ".join(busy) or "none", args.quiet_sleep,
+                                        attempt + 1, args.quiet_tries))
         if attempt + 1 < args.quiet_tries:
             time.sleep(args.quiet_sleep)
     log("the machine did not get quiet; running anyway (the loads are recorded)")
@@ -538,6 +599,7 @@ def measure_row(ctx, vol, view, iso_r, mesh_ok):
     for k in order:                                    # warm-up, untimed
         emb.frame() if k == "embree" else iso_r.frame(k)
     depth_iso = None
+    meter = CpuMeter([emb.proc.pid] if emb else [])    # over the timed rounds
     for rnd in range(args.frames):
         for k in order:
             samples[k].append(emb.frame() if k == "embree" else iso_r.frame(k))
@@ -556,6 +618,7 @@ def measure_row(ctx, vol, view, iso_r, mesh_ok):
         row[k]["mrays_s"] = row["rays_per_frame"] / (row[k]["wall_ms"]["median"] * 1e3)
     if row["balanced"]["hits"] == 0:
         raise Failure("%s/%s: isocast hit nothing" % (vol.name, view))
+    row["others_cpu_pct"] = meter.others_pct()
     if emb:
         depth_emb = emb.depth(np, os.path.join(ctx["tmp"], "depth.f32"), args.image)
         if args.images:
@@ -590,6 +653,7 @@ def measure_change(ctx, vol, iso_r, mesh_ok):
     P = ctx["ic"].Param
     out = {"dataset": vol.name, "view": "far", "iso_from": vol.iso, "iso_to": vol.iso2, "isocast": [],
            "mesh": []}
+    meter = CpuMeter()                                 # the Embree children are waited for
     for _ in range(args.change_repeat):
         iso_r.set(P.ISOVALUE, vol.iso)
         iso_r.frame("balanced")                        # a frame at the old isovalue, untimed
@@ -612,6 +676,7 @@ def measure_change(ctx, vol, iso_r, mesh_ok):
                 "total_cpu_ms": fe_cpu + r["build_cpu_ms"] + f["cpu_ms"],
                 "transfer_ms": write_ms + r["load_ms"], "triangles": int(tri.size // 3), "hits": f["hits"]})
             del pos, nrm, tri
+    out["others_cpu_pct"] = meter.others_pct()
     iso_r.set(P.ISOVALUE, vol.iso)
     out["isocast_wall_ms"] = summary([x["wall_ms"] for x in out["isocast"]])
     out["isocast_cpu_ms"] = summary([x["cpu_ms"] for x in out["isocast"]])
@@ -718,7 +783,7 @@ def run(args):
            "settings": {"size": args.size, "image": args.image, "threads": args.threads,
                         "frames": args.frames, "change_repeat": args.change_repeat, "views": args.views,
                         "datasets": args.datasets, "embree_quality": args.quality, "seed": args.seed,
-                        "quiet_load": args.quiet_load},
+                        "quiet_load": args.quiet_load, "quiet_busy": args.quiet_busy},
            "quiet_checks": quiet_log, "quiet": quiet, "loadavg_before": list(os.getloadavg()),
            "mesh_route": "skipped: " + missing if missing else "ran",
            "oracle": args.oracle or ORACLE_SKIPPED, "datasets": {}, "rows": [], "changes": []}

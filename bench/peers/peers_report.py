@@ -9,6 +9,10 @@ def _ms(s):
     return "%.1f" % s if s is not None else "-"
 
 
+def _pct(v):
+    return "%.0f" % v if v is not None else "?"
+
+
 def _mm(summary):
     """min / median of a summary."""
     return "%s / %s" % (_ms(summary["min"]), _ms(summary["median"]))
@@ -47,18 +51,19 @@ def _load(res):
     checks = res.get("quiet_checks", [])
 
     def one(c):
-        return "%s %s%s" % (c["time"], " ".join("%.2f" % x for x in c["loadavg"]),
-                            " (busy: %s)" % ", ".join(c["busy"][:4]) if c["busy"] else "")
+        return "%s %s, others %s%%%s" % (c["time"], " ".join("%.2f" % x for x in c["loadavg"]),
+                                         _pct(c.get("others_cpu_pct")),
+                                         " (busy: %s)" % ", ".join(c["busy"][:4]) if c["busy"] else "")
     if len(checks) > 4:                                # the first two and the last two
         seen = "%d checks: %s; ...; %s" % (len(checks), "; ".join(one(c) for c in checks[:2]),
                                            "; ".join(one(c) for c in checks[-2:]))
     else:
         seen = "; ".join(one(c) for c in checks)
-    return ("- load average (1/5/15 min) before: %s, after: %s; quiet checks (1-minute load below "
-            "%s wanted): %s%s" % (
+    return ("- load average (1/5/15 min) before: %s, after: %s; quiet checks (wanted: 1-minute load "
+            "below %s and other processes below %s%% of the CPUs over 5 s): %s%s" % (
                 " ".join("%.2f" % x for x in res["loadavg_before"]),
                 " ".join("%.2f" % x for x in res["loadavg_after"]),
-                res["settings"].get("quiet_load"), seen or "none",
+                res["settings"].get("quiet_load"), res["settings"].get("quiet_busy"), seen or "none",
                 "" if res.get("quiet", True) else " (**the machine never got quiet**)"))
 
 
@@ -81,6 +86,9 @@ def _method(res):
         "- mesh route: vtkFlyingEdges3D (normals on, scalars off; SMP backend STDThread with the "
         "same thread count) -> isocast-peers-embree: Embree 3 triangle BVH, rtcIntersect8 over "
         "4x2-pixel packets (coherent context), 16x16 tiles shared by the threads",
+        "- others' CPU %: the share of all CPUs that other processes used during the row's timed "
+        "rounds (/proc/stat minus this process and its Embree child); on this shared machine "
+        "the wall times are only as good as that number is low, the CPU times hold up better",
         "- agreement: from the last frame's depth of isocast (BALANCED) and of the mesh; "
         "'hit/miss' counts pixels that one route hits and the other misses, "
         "'depth > 0.5 voxel' hits on both whose depths differ by more than half a voxel",
@@ -108,11 +116,12 @@ def _frames_table(res):
                      "%.2f" % b["mrays_s"], "%.2f" % e["mrays_s"] if e else "-",
                      b["hits"], e["hits"] if e else "-", a.get("hit_miss", "-"),
                      a.get("depth_over_half_voxel", "-"),
-                     "%.2f" % r["ratio_wall_ms"] if e else "-", "%.2f" % r["ratio_cpu_ms"] if e else "-"])
+                     "%.2f" % r["ratio_wall_ms"] if e else "-", "%.2f" % r["ratio_cpu_ms"] if e else "-",
+                     _pct(r.get("others_cpu_pct"))])
     return _table(["<dataset", "<view", "triangles", "isocast ms min / med", "isocast CPU ms",
                    "Embree ms min / med", "Embree CPU ms", "isocast Mrays/s", "Embree Mrays/s",
                    "isocast hits", "Embree hits", "hit/miss", "depth > 0.5 voxel",
-                   "isocast/Embree ms", "isocast/Embree CPU"], rows)
+                   "isocast/Embree ms", "isocast/Embree CPU", "others' CPU %"], rows)
 
 
 def _accuracy_table(res):
@@ -142,11 +151,11 @@ def _change_table(res):
                      _ms(c["mesh_total_cpu_ms"]["median"]) if mesh else "-",
                      c.get("mesh_triangles", "-"), c["isocast_hits"], c.get("mesh_hits", "-"),
                      "%.3f" % c["ratio_wall"] if mesh else "-",
-                     _ms(c["mesh_transfer_ms"]["median"]) if mesh else "-"])
+                     _ms(c["mesh_transfer_ms"]["median"]) if mesh else "-", _pct(c.get("others_cpu_pct"))])
     return _table(["<dataset", "<isovalue", "isocast frame ms min / med", "isocast CPU ms",
                    "flying edges ms", "BVH build ms", "trace ms", "mesh total ms min / med",
                    "mesh total CPU ms", "triangles", "isocast hits", "mesh hits", "isocast/mesh",
-                   "mesh file ms (not counted)"], rows)
+                   "mesh file ms (not counted)", "others' CPU %"], rows)
 
 
 def _setup_table(res):
@@ -185,8 +194,8 @@ def _oracle_section(res):
 
 def markdown(res):
     parts = ["# isocast against the mesh route (VTK flying edges + Embree 3)\n",
-             "Rerun (from the source root; about 5 minutes on 2 cores; writes docs/bench/peers.json, "
-             "peers.md, peers.png):\n\n    %s\n" % RERUN,
+             "Rerun (from the source root; about 6 minutes on 2 cores after it has waited for a quiet "
+             "machine; writes docs/bench/peers.json, peers.md, peers.png):\n\n    %s\n" % RERUN,
              "See bench/peers/README.md for the options (`--smoke`, `--oracle PATH`, "
              "`--datasets`, ...).\n",
              "\n".join(["- command: `%s`" % res["command"], "- run: %s to %s" % (res["started"], res["finished"])]
