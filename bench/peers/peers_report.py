@@ -251,20 +251,20 @@ def write_plot(res, path):
     ax1.set_title("Frames, %dx%d, %d threads" % (s["image"], s["image"], s["threads"]))
     ax1.legend(fontsize=8)
     ch = res["changes"]
-    xs = range(len(ch))
-    ax2.bar([x - 0.2 for x in xs], [c["isocast_wall_ms"]["median"] for c in ch], 0.4,
-            label="isocast frame", color="#3182bd")
+    bars = [("isocast frame", "isocast_wall_ms", "#3182bd")]
     if ch and "mesh_total_wall_ms" in ch[0]:
-        bottom = [0.0] * len(ch)
-        for key, name, color in (("mesh_extract_wall_ms", "flying edges", "#fdae6b"),
-                                 ("mesh_build_wall_ms", "BVH build", "#fd8d3c"),
-                                 ("mesh_trace_wall_ms", "trace", "#e6550d")):
-            vals = [c[key]["median"] for c in ch]
-            ax2.bar([x + 0.2 for x in xs], vals, 0.4, bottom=bottom, label=name, color=color)
-            bottom = [b + v for b, v in zip(bottom, vals)]
-    ax2.set_xticks(list(xs))
+        bars += [("flying edges", "mesh_extract_wall_ms", "#fdae6b"),
+                 ("BVH build", "mesh_build_wall_ms", "#fd8d3c"),
+                 ("trace", "mesh_trace_wall_ms", "#e6550d"),
+                 ("mesh route total", "mesh_total_wall_ms", "#a63603")]
+    width = 0.8 / len(bars)
+    for i, (name, key, color) in enumerate(bars):
+        xs = [j + (i - (len(bars) - 1) / 2) * width for j in range(len(ch))]
+        ax2.bar(xs, [c[key]["median"] for c in ch], width, label=name, color=color)
+    ax2.set_yscale("log")
+    ax2.set_xticks(range(len(ch)))
     ax2.set_xticklabels([c["dataset"] for c in ch], fontsize=8)
-    ax2.set_ylabel("ms (median, wall)")
+    ax2.set_ylabel("ms (median, wall; log scale)")
     ax2.set_title("After an isovalue change")
     ax2.legend(fontsize=8)
     fig.tight_layout()
