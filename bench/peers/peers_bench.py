@@ -96,6 +96,8 @@ def parse_args(argv):
     p.add_argument("--seed", type=int, default=0, help="phantom and turbulence seed (default 0)")
     p.add_argument("--images", metavar="DIR",
                    help="also write each row's last frame of both routes as PNG files into DIR")
+    p.add_argument("--report-only", metavar="JSON",
+                   help="measure nothing: rewrite NAME.md and NAME.png in --out-dir from a result JSON")
     p.add_argument("--keep-temp", action="store_true", help="keep the temporary directory")
     a = p.parse_args(argv)
     smoke = a.smoke
@@ -825,6 +827,17 @@ def main(argv=None):
         return SKIP
     sys.path.insert(0, HERE)
     import peers_report
+    if args.report_only:
+        with open(args.report_only) as f:
+            res = json.load(f)
+        os.makedirs(args.out_dir, exist_ok=True)
+        base = os.path.join(args.out_dir, args.name)
+        res["plot"] = peers_report.write_plot(res, base + ".png")
+        res["name"] = args.name
+        with open(base + ".md", "w") as f:
+            f.write(peers_report.markdown(res))
+        log("wrote %s.md (plot: %s) from %s" % (base, res["plot"], args.report_only))
+        return 0
     try:
         res, missing = run(args)
         os.makedirs(args.out_dir, exist_ok=True)
