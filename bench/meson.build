@@ -106,3 +106,6 @@ test('bench-soak-smoke', isocast_bench_soak, suite: 'bench', timeout: 120,
 # accuracy benchmark.  Its smoke run is the peers driver's (bench/peers).
 isocast_bench_oracle = executable('isocast-bench-oracle', 'oracle_bench.c',
   dependencies: [isocast_internal_dep, m_dep, threads_dep])
+
+# isocast against the mesh route (VTK flying edges + Embree 3): bench/peers/.
+subdir('peers')

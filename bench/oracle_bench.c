@@ -4,7 +4,7 @@
  * It is handed, for every pixel, the cell that isocast's frame hit, and does
  * only the per-pixel work that no traversal can avoid: the camera ray, the
  * ray's start class, the slab interval of that one cell, its 8 corners, the
- * solve (BALANCED, float: the base frame's solver), the central-difference
+ * solve (BALANCED in double: the renderer's default), the central-difference
  * normal and the diffuse headlight.  Its frame time is therefore a floor
  * under any ray caster that uses the same solver and normals; the base frame
  * divided by it is what traversal and scheduling cost.
@@ -356,7 +356,7 @@ int main(int argc, char **argv)
         die(isocast_last_error_message());
     isocast__trace_ctx_init(&or.ctx, index, o.iso, &unused);
     isocast__solver_for_level(&or.ctx.solver, ISOCAST_ACCURACY_BALANCED);
-    or.ctx.solver.precision = ISOCAST_PRECISION_FLOAT;
+    or.ctx.solver.precision = ISOCAST_PRECISION_DOUBLE;    /* the renderer's default */
     /* the renderer's defaults: central differences, the default surface and ambient */
     or.shade.normal_method = ISOCAST_NORMAL_CENTRAL;
     or.shade.surface[0] = 0.9; or.shade.surface[1] = 0.85; or.shade.surface[2] = 0.75;
@@ -389,7 +389,7 @@ int main(int argc, char **argv)
     }
     memcpy(sorted, cpu, o.frames * sizeof *cpu);
     qsort(sorted, o.frames, sizeof *sorted, cmp_double);
-    printf("{\"label\": \"oracle: the handed cell solved (balanced, float), central normal, diffuse\", ");
+    printf("{\"label\": \"oracle: the handed cell solved (balanced, double), central normal, diffuse\", ");
     print_list("wall_ms", wall, o.frames);
     print_list("cpu_ms", cpu, o.frames);
     print_solve_costs(&or);
